@@ -3,8 +3,8 @@
 Whole-array NumPy code makes every intermediate a fresh array of the batch size; for a
 million rotations each of them is megabytes that go out to main memory and back. The
 same formulas applied to blocks of a few thousand rows keep every intermediate in the
-L2 cache. Element-wise arithmetic does not depend on where a row sits, so a block-wise
-result is bit-identical to the whole-array one (the tests check this).
+L2 cache. Element-wise arithmetic does not depend on where a row sits, so the block-wise
+result of an element-wise kernel is bit-identical to the whole-array one (tested).
 
 A kernel here is ``kernel(out, *blocks)``: ``blocks[i]`` has shape ``(m, k_i)`` (or
 ``(1, k_i)`` for an input shared by the whole batch) and ``out`` has shape
@@ -14,6 +14,7 @@ kernel once for each block and reshapes the result.
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Sequence
 from math import prod
 from typing import Any
@@ -79,10 +80,44 @@ def map_rows(
     return out.reshape(batch + out_core)
 
 
-def columns(block: np.ndarray) -> np.ndarray:
-    """The components of a ``(m, k)`` block as a contiguous ``(k, m)`` array (rows of a
-    transposed copy), so that the arithmetic runs on contiguous memory."""
-    cols = np.empty((block.shape[1], block.shape[0]))
+_ALIGN = 64  # bytes: a cache line, and the width of an AVX-512 register
+_CACHED_SCRATCH = 1 << 20  # float64 entries kept per thread and slot (8 MiB)
+_scratch = threading.local()
+
+
+def scratch(k: int, m: int, slot: int = 0, full: bool = False) -> np.ndarray:
+    """``k`` rows of ``m`` float64 scratch entries, each row starting on a 64-byte
+    boundary.
+
+    NumPy's own arrays start on 16-byte boundaries; on a CPU with 64-byte vector
+    registers, arithmetic on a misaligned row runs at about half the speed (every load
+    straddles two cache lines). The memory is reused between calls (one buffer per
+    thread and ``slot``), so a kernel must not hold rows of a slot while it calls code
+    that takes rows of the same slot, and must copy its results out before returning.
+    ``full=True`` returns the whole ``(k, stride)`` rows, of which the first ``m``
+    entries of each are the scratch proper (for flat indexing).
+    """
+    stride = -(-m // 8) * 8 + 8  # whole cache lines, plus one so rows do not alias
+    need = k * stride + _ALIGN // 8
+    if need > _CACHED_SCRATCH:
+        buf = np.empty(need)
+    else:
+        cache = getattr(_scratch, "buffers", None)
+        if cache is None:
+            cache = _scratch.buffers = {}
+        buf = cache.get(slot)
+        if buf is None or buf.size < need:
+            buf = cache[slot] = np.empty(max(need, _CACHED_SCRATCH // 4))
+    offset = (-buf.ctypes.data % _ALIGN) // 8
+    rows = buf[offset : offset + k * stride].reshape(k, stride)
+    return rows if full else rows[:, :m]
+
+
+def columns(block: np.ndarray, slot: int = 0) -> np.ndarray:
+    """The components of a ``(m, k)`` block as a ``(k, m)`` array of aligned rows (a
+    transposed copy in :func:`scratch` memory of ``slot``), so that the arithmetic runs
+    on contiguous memory."""
+    cols = scratch(block.shape[1], block.shape[0], slot)
     np.copyto(cols, block.T)
     return cols
 

@@ -1,19 +1,31 @@
 """Fast paths of the conversions: block kernels for large batches, Python-float code for
 a single rotation.
 
-Nothing here changes a result. Each block kernel performs the same floating-point
-operations, in the same order, as the whole-array formulas of the public modules, only
-on a transposed, cache-sized copy of a few thousand rows and into preallocated buffers
-(``out=``). Each scalar path performs them on Python floats (``+ - * /`` and ``sqrt``
-are correctly rounded in both, and transcendental functions are NumPy's in both), so
-a single rotation gets the same bits as a batch of one.
+The block kernels work on cache-sized blocks of a few thousand rows, in aligned scratch
+rows (:func:`rot3d._blocks.scratch`) and into preallocated buffers (``out=``). What makes
+them fast on this kind of hardware, each measured:
+
+- contiguous, 64-byte aligned operands (about twice the speed of NumPy's own 16-byte
+  aligned temporaries on AVX-512 hardware);
+- no NumPy arithmetic into strided output columns (several times slower than into
+  contiguous rows): results that are linear in a few products (a rotation matrix, the
+  Hamilton product, Markley's matrix) are assembled by one small BLAS matrix product
+  that writes the output rows directly;
+- no per-element branches (``np.where`` or masked writes on random data): selections
+  are products with +-1 or flat gathers;
+- ``tan`` instead of ``sin`` and ``cos`` (NumPy's float64 ``tan`` is vectorised, its
+  ``sin`` and ``cos`` are not).
+
+Element-wise kernels perform the operations of the simple whole-array formulas in the
+same order, so they give the same bits. The BLAS-assembled ones round differently (by
+an ulp or two; the tests compare both with 100-bit references). Each scalar path
+performs the simple formulas on Python floats.
 
 Validation stays: every kernel rejects non-finite input, and the matrix kernels check
 orthogonality and ``det R > 0`` per block. When a check fails, the original whole-array
 check is run, so that the error message is exactly the one of the simple path; rows
 that need care (zero, subnormal or huge quaternions) are handed to the general code.
 """
-
 from __future__ import annotations
 
 import math
@@ -23,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks
-from rot3d._blocks import columns
+from rot3d._blocks import columns, scratch
 
 _mul, _add, _sub, _div = np.multiply, np.add, np.subtract, np.divide
 _SAFE_MIN = _checks._SAFE_SQUARED_MIN
@@ -115,17 +127,24 @@ def _single_canonical(w: float, x: float, y: float, z: float) -> tuple[float, ..
     return w + 0.0, x + 0.0, y + 0.0, z + 0.0
 
 
-def _apply_flip(c: np.ndarray, flip: np.ndarray) -> None:
-    """Negate the columns where ``flip`` (``np.where(flip, -q, q)``, in place)."""
-    if flip.any():
-        np.negative(c, out=c, where=flip)
-
-
 def canonical_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
     def kernel(out: np.ndarray, qb: np.ndarray) -> None:
-        c = unit_quaternion_columns(qb, whole, name)
-        _apply_flip(c, _flip_mask(c[0], c[1], c[2], c[3]))
-        np.add(c, 0.0, out=out.T)  # no negative zeros (see _single_canonical)
+        m = qb.shape[0]
+        t = scratch(7, m)
+        c, sq, tmp, sign = t[0:4], t[4], t[5], t[6]
+        np.copyto(c, qb.T)
+        _sum_of_squares(c, sq, tmp)
+        if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
+            # Zero, subnormal, huge or non-finite rows: the general code handles them.
+            try:
+                unit = _checks.as_quaternions(qb, name)
+            except ValueError:
+                _fail(lambda: _checks.as_quaternions(whole, name))
+            np.copyto(c, unit.T)
+            sq.fill(1.0)
+        else:
+            np.sqrt(sq, out=sq)
+        _canonical_into(out, c, sq, sign)
 
     return kernel
 
@@ -137,38 +156,55 @@ def single_canonical(q: Any) -> np.ndarray | None:
     return np.array(_single_canonical(*unit))
 
 
+#: ``R`` (flattened row by row) as a linear map of the products
+#: ``[ww, xx, yy, zz, wx, wy, wz, xy, xz, yz]`` of a unit quaternion:
+#: ``R = (w^2 - |u|^2) I + 2 u u^T + 2 w [u]x``.
+_MATRIX_OF_PRODUCTS = np.zeros((10, 9))
+for _entry, _terms in (
+    (0, ((0, 1), (1, 1), (2, -1), (3, -1))), (4, ((0, 1), (1, -1), (2, 1), (3, -1))),
+    (8, ((0, 1), (1, -1), (2, -1), (3, 1))),
+    (1, ((7, 2), (6, -2))), (2, ((8, 2), (5, 2))), (3, ((7, 2), (6, 2))),
+    (5, ((9, 2), (4, -2))), (6, ((8, 2), (5, -2))), (7, ((9, 2), (4, 2))),
+):
+    for _k, _c in _terms:
+        _MATRIX_OF_PRODUCTS[_k, _entry] = _c
+
+
+def _quaternion_products(c: np.ndarray, p: np.ndarray) -> None:
+    """The ten products ``ww, xx, yy, zz, wx, wy, wz, xy, xz, yz`` of the ``(4, m)``
+    columns ``c`` into the rows of ``p`` (10, m), in four NumPy calls."""
+    _mul(c, c, out=p[0:4])
+    _mul(c[0], c[1:], out=p[4:7])
+    _mul(c[1], c[2:], out=p[7:9])
+    _mul(c[2], c[3], out=p[9])
+
+
 def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
     def kernel(out: np.ndarray, qb: np.ndarray) -> None:
-        w, x, y, z = unit_quaternion_columns(qb, whole, name)
-        m = out.shape[0]
-        t = np.empty((12, m))
-        tx, ty, tz, twx, twy, twz, txx, txy, txz, tyy, tyz, tzz = t
-        # 2 x y == x (2 y) exactly, so this is 1 - 2 (y y + z z), 2 (x y - w z), ...
-        _add(x, x, out=tx)
-        _add(y, y, out=ty)
-        _add(z, z, out=tz)
-        _mul(w, tx, out=twx)
-        _mul(w, ty, out=twy)
-        _mul(w, tz, out=twz)
-        _mul(x, tx, out=txx)
-        _mul(x, ty, out=txy)
-        _mul(x, tz, out=txz)
-        _mul(y, ty, out=tyy)
-        _mul(y, tz, out=tyz)
-        _mul(z, tz, out=tzz)
-        o = out.T  # write each entry straight into its (strided) output column
-        _add(tyy, tzz, out=o[0])
-        _sub(1.0, o[0], out=o[0])
-        _sub(txy, twz, out=o[1])
-        _add(txz, twy, out=o[2])
-        _add(txy, twz, out=o[3])
-        _add(txx, tzz, out=o[4])
-        _sub(1.0, o[4], out=o[4])
-        _sub(tyz, twx, out=o[5])
-        _sub(txz, twy, out=o[6])
-        _add(tyz, twx, out=o[7])
-        _add(txx, tyy, out=o[8])
-        _sub(1.0, o[8], out=o[8])
+        m = qb.shape[0]
+        t = scratch(15, m)
+        c, p, sq = t[0:4], t[4:14], t[14]
+        np.copyto(c, qb.T)
+        with np.errstate(over="ignore", invalid="ignore"):  # detected below
+            _quaternion_products(c, p)
+            _add(p[0], p[1], out=sq)
+            _add(sq, p[2], out=sq)
+            _add(sq, p[3], out=sq)
+        if sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX:
+            # The products of q / |q| are those of q divided by |q|^2.
+            _div(1.0, sq, out=sq)
+            _mul(p, sq, out=p)
+        else:
+            # Zero, subnormal, huge or non-finite rows: the general normalisation.
+            try:
+                unit = _checks.as_quaternions(qb, name)
+            except ValueError:
+                _fail(lambda: _checks.as_quaternions(whole, name))
+            np.copyto(c, unit.T)
+            _quaternion_products(c, p)
+        # One small matrix product assembles all nine entries, written row by row
+        # straight into the output (NumPy arithmetic into its strided columns is slow).
+        np.matmul(p.T, _MATRIX_OF_PRODUCTS, out=out)
 
     return kernel
 
@@ -207,12 +243,33 @@ def _product(o: np.ndarray, p: np.ndarray, q: np.ndarray, t: np.ndarray) -> None
             (_add if sign > 0 else _sub)(row, t, out=row)
 
 
+#: The Hamilton product ``p q`` as a linear map of the sixteen products ``p_i q_j``
+#: (row ``4 i + j``).
+_HAMILTON = np.zeros((16, 4))
+for (_i, _j), (_k, _sign) in {
+    (0, 0): (0, 1), (1, 1): (0, -1), (2, 2): (0, -1), (3, 3): (0, -1),
+    (0, 1): (1, 1), (1, 0): (1, 1), (2, 3): (1, 1), (3, 2): (1, -1),
+    (0, 2): (2, 1), (1, 3): (2, -1), (2, 0): (2, 1), (3, 1): (2, 1),
+    (0, 3): (3, 1), (1, 2): (3, 1), (2, 1): (3, -1), (3, 0): (3, 1),
+}.items():
+    _HAMILTON[4 * _i + _j, _k] = _sign
+
+
 def multiply_kernel(p_whole: np.ndarray, q_whole: np.ndarray) -> Callable[..., None]:
     def kernel(out: np.ndarray, pb: np.ndarray, qb: np.ndarray) -> None:
-        if not (finite(pb) and finite(qb)):
-            _fail(lambda: (_checks.as_float_array(p_whole, "p"),
-                           _checks.as_float_array(q_whole, "q")))
-        _product(out.T, pb.T, qb.T, np.empty(out.shape[0]))
+        m = out.shape[0]
+        t = scratch(24, m)
+        pc, qc, products = t[0:4], t[4:8], t[8:24]
+        np.copyto(pc, pb.T)  # a (1, 4) block broadcasts
+        np.copyto(qc, qb.T)
+        with np.errstate(over="ignore", invalid="ignore"):  # detected below
+            for i in range(4):
+                _mul(pc[i], qc, out=products[4 * i : 4 * i + 4])
+            np.matmul(products.T, _HAMILTON, out=out)
+        # A NaN or infinity in p or q reaches its row of the result (inf * 0 is NaN).
+        if not finite(out):
+            _checks.as_float_array(p_whole, "p")  # raise the simple path's error;
+            _checks.as_float_array(q_whole, "q")  # else finite input overflowed, as there
 
     return kernel
 
@@ -278,21 +335,38 @@ def single_rotate(q: Any, v: Any) -> np.ndarray | None:
     ])
 
 
+def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
+    """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, as BLAS products.
+
+    A product with an inner dimension of 3 runs far below the memory bandwidth in
+    OpenBLAS; four vectors per row against the block-diagonal ``kron(I4, R^T)`` run at
+    about twice the speed (the extra products are by exact zeros)."""
+    out = np.empty(v.shape)
+    whole = v.shape[0] - v.shape[0] % 4
+    if whole:
+        block_diagonal = np.zeros((12, 12))
+        for k in range(0, 12, 3):
+            block_diagonal[k : k + 3, k : k + 3] = R.T
+        np.matmul(v[:whole].reshape(-1, 12), block_diagonal, out=out[:whole].reshape(-1, 12))
+    if whole < v.shape[0]:
+        np.matmul(v[whole:], R.T, out=out[whole:])
+    return out
+
+
 # ---------------------------------------------------------------------- matrices
 
 
 def _check_rotation_columns(c: np.ndarray, atol: float, validate: bool,
-                            check: Callable[[], Any]) -> None:
+                            check: Callable[[], Any], tmp: np.ndarray) -> None:
     """Per-block version of :func:`rot3d._checks.as_rotation_matrices` on the ``(9, m)``
     columns ``r00, r01, ..., r22``: finiteness always; orthogonality within ``atol``
-    and ``det > 0`` when ``validate``. On failure ``check`` raises the simple path's
-    error."""
+    and ``det > 0`` when ``validate``. ``tmp`` is ``(3, m)`` scratch. On failure
+    ``check`` raises the simple path's error."""
     if not finite(c):
         _fail(check)
     if not validate:
         return
-    m = c.shape[1]
-    g, t = np.empty(m), np.empty(m)
+    g, t, a = tmp
     for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):
         _mul(c[i], c[j], out=g)
         _mul(c[3 + i], c[3 + j], out=t)
@@ -305,22 +379,21 @@ def _check_rotation_columns(c: np.ndarray, atol: float, validate: bool,
             _fail(check)
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = c
     # det = r00 (r11 r22 - r12 r21) - r01 (r10 r22 - r12 r20) + r02 (r10 r21 - r11 r20)
-    det, a = np.empty(m), np.empty(m)
     _mul(r11, r22, out=g)
     _mul(r12, r21, out=t)
     _sub(g, t, out=g)
-    _mul(r00, g, out=det)
+    _mul(r00, g, out=a)  # a: det so far
     _mul(r10, r22, out=g)
     _mul(r12, r20, out=t)
     _sub(g, t, out=g)
-    _mul(r01, g, out=a)
-    _sub(det, a, out=det)
+    _mul(r01, g, out=g)
+    _sub(a, g, out=a)
     _mul(r10, r21, out=g)
     _mul(r11, r20, out=t)
     _sub(g, t, out=g)
-    _mul(r02, g, out=a)
-    _add(det, a, out=det)
-    if det.min() < 0:
+    _mul(r02, g, out=g)
+    _add(a, g, out=a)
+    if a.min() < 0:
         _fail(check)
 
 
@@ -348,36 +421,35 @@ def single_rotation(R: Any, atol: float, validate: bool) -> list[float] | None:
     return r
 
 
-def rotation_columns(block: np.ndarray, whole: np.ndarray, name: str, atol: float,
-                     validate: bool) -> np.ndarray:
-    """``(9, m)`` validated columns of a ``(m, 9)`` block of rotation matrices."""
-    c = block.T
-    _check_rotation_columns(
-        c, atol, validate, lambda: _checks.as_rotation_matrices(
-            whole, name, atol=atol) if validate else _checks.as_float_array(whole, name))
-    return c
+#: Markley's ``K = 4 q q^T`` (see quaternion._from_matrix) is linear in the entries of
+#: ``R`` plus 1 on the diagonal; its ten distinct entries, in the order
+#: ``K00, K11, K22, K33, K01, K02, K03, K12, K13, K23``, are ``_MARKLEY @ R.ravel()``
+#: (plus the 1s).
+_MARKLEY = np.array([
+    [1, 0, 0, 0, 1, 0, 0, 0, 1],
+    [1, 0, 0, 0, -1, 0, 0, 0, -1],
+    [-1, 0, 0, 0, 1, 0, 0, 0, -1],
+    [-1, 0, 0, 0, -1, 0, 0, 0, 1],
+    [0, 0, 0, 0, 0, -1, 0, 1, 0],
+    [0, 0, 1, 0, 0, 0, -1, 0, 0],
+    [0, -1, 0, 1, 0, 0, 0, 0, 0],
+    [0, 1, 0, 1, 0, 0, 0, 0, 0],
+    [0, 0, 1, 0, 0, 0, 1, 0, 0],
+    [0, 0, 0, 0, 0, 1, 0, 1, 0],
+], dtype=float)
 
 
-def _markley_matrix(c: np.ndarray) -> np.ndarray:
-    """Markley's symmetric ``K = 4 q q^T`` (see quaternion._from_matrix) as a
-    ``(4, 4, m)`` array, from the ``(9, m)`` matrix columns, with the same operations."""
-    r00, r01, r02, r10, r11, r12, r20, r21, r22 = c
-    m = c.shape[1]
-    K = np.empty((4, 4, m))
-    tr = np.empty(m)
-    _add(r00, r11, out=tr)
-    _add(tr, r22, out=tr)
-    for (i, j), (a, op, b) in (((0, 1), (r21, _sub, r12)), ((0, 2), (r02, _sub, r20)),
-                               ((0, 3), (r10, _sub, r01)), ((1, 2), (r01, _add, r10)),
-                               ((1, 3), (r02, _add, r20)), ((2, 3), (r12, _add, r21))):
-        op(a, b, out=K[i, j])
-        np.copyto(K[j, i], K[i, j])
-    _add(1.0, tr, out=K[0, 0])
-    _sub(1.0, tr, out=tr)  # tr now holds 1 - tr
-    for k, r in enumerate((r00, r11, r22), start=1):
-        _add(r, r, out=K[k, k])
-        _add(K[k, k], tr, out=K[k, k])
-    return K
+#: Row ``k`` of ``K`` as indices into its ten distinct entries.
+_MARKLEY_ROWS = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
+
+
+def markley_entries(Rb: np.ndarray, K: np.ndarray) -> None:
+    """The ten distinct entries of ``K`` for a ``(m, 9)`` block of matrices into the
+    ``(10, m)`` rows ``K``: one small matrix product, which reads the block in its own
+    layout (no transposed copy), then the 1s of the diagonal."""
+    with np.errstate(over="ignore", invalid="ignore"):  # non-finite R: detected later
+        np.matmul(_MARKLEY, Rb.T, out=K)
+    _add(K[0:4], 1.0, out=K[0:4])
 
 
 def _flip_mask(w: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -387,32 +459,69 @@ def _flip_mask(w: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np
     return w < 0
 
 
+def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.ndarray
+                    ) -> None:
+    """``out`` (m, 4) = the canonical unit quaternions of the columns ``q`` (4, m) of
+    norms ``norm``, without negative zeros.
+
+    The sign and the normalisation are one product with ``+-1 / norm`` (an exact
+    negation where a masked one would branch on every element, which is slow for random
+    rotations), and a product with the identity (exact) writes the rows of ``out``."""
+    flip = _flip_mask(q[0], q[1], q[2], q[3])
+    _mul(flip, -2.0, out=sign)
+    _add(sign, 1.0, out=sign)
+    _div(sign, norm, out=sign)
+    _mul(q, sign, out=q)
+    np.matmul(q.T, _IDENTITY_4, out=out)
+    _add(out, 0.0, out=out)
+
+
+_IDENTITY_4 = np.eye(4)
+
+
 def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callable[..., None]:
+    check = (lambda: _checks.as_rotation_matrices(whole, "R", atol=atol)) if validate else (
+        lambda: _checks.as_float_array(whole, "R"))
+
     def kernel(out: np.ndarray, Rb: np.ndarray) -> None:
-        c = rotation_columns(Rb, whole, "R", atol, validate)
-        K = _markley_matrix(c)
         m = out.shape[0]
-        # The row of the first largest diagonal entry (as argmax): row j replaces the
-        # choice so far where its diagonal entry is strictly larger.
-        diagonal = K.reshape(16, m)[::5]
-        best = diagonal[0].copy()
-        larger = []
+        rows = scratch(26, m, full=True)
+        stride = rows.shape[1]
+        w = rows[:, :m]
+        K, q, tmp, c = w[0:10], w[10:14], w[14:17], w[17:26]
+        if validate:
+            np.copyto(c, Rb.T)
+            _check_rotation_columns(c, atol, validate, check, tmp)
+        markley_entries(Rb, K)
+        # Row j of K replaces the choice so far where its diagonal entry is strictly
+        # larger: the row of the first largest diagonal entry, as argmax.
+        best = tmp[0]
+        np.copyto(best, K[0])
+        choice = np.zeros(m, dtype=np.intp)
         for j in (1, 2, 3):
-            larger.append(np.greater(diagonal[j], best))
-            np.maximum(best, diagonal[j], out=best)
-        q = np.where(larger[2], K[3], np.where(larger[1], K[2], np.where(larger[0], K[1], K[0])))
-        sq = np.empty(m)
-        _sum_of_squares(q, sq, np.empty(m))
+            larger = np.greater(K[j], best)
+            np.maximum(best, K[j], out=best)
+            np.maximum(choice, _mul(larger, j, dtype=np.intp), out=choice)
+        # Gather that row by flat indices into the scratch rows: np.where and masked
+        # copies branch on every element, which is slow for random rotations.
+        flat, index, columns = rows.reshape(-1), np.empty_like(choice), np.arange(m)
+        for i, table in enumerate((_MARKLEY_ROWS * stride).T):
+            np.take(table, choice, out=index)
+            _add(index, columns, out=index)
+            np.take(flat, index, out=q[i], mode="clip")
+        sq = tmp[1]
+        _sum_of_squares(q, sq, tmp[2])
+        # A NaN or infinity anywhere in R reaches every row of K, so also this sum.
         if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
+            if not finite(Rb):
+                _fail(check)
             # Only for garbage accepted with validate=False: the general code.
             from rot3d.quaternion import _from_matrix
 
             np.copyto(out, _from_matrix(Rb.reshape(-1, 3, 3)))
             return
         np.sqrt(sq, out=sq)
-        o = out.T
-        _div(q, sq, out=o)
-        _apply_flip(o, _flip_mask(o[0], o[1], o[2], o[3]))
+        _canonical_into(out, q, sq, tmp[0])
 
     return kernel
 
@@ -453,72 +562,72 @@ def _rotvec_matrix_entries(x: Any, y: Any, z: Any, a: Any, b: Any) -> tuple[Any,
             bxz - ay, byz + ax, 1.0 - b * (x * x + y * y))
 
 
-def _rotvec_matrix_into(o: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray,
-                        a: np.ndarray, b: np.ndarray) -> None:
-    """:func:`_rotvec_matrix_entries` for arrays, written into the rows of ``o`` (9, m)
-    with the same operations (``b x y`` is ``(b x) y``; squares computed once)."""
-    m = x.shape[0]
-    t = np.empty((11, m))
-    bx, by, bxy, bxz, byz, ax, ay, az, xx, yy, zz = t
-    _mul(b, x, out=bx)
-    _mul(b, y, out=by)
-    _mul(bx, y, out=bxy)
-    _mul(bx, z, out=bxz)
-    _mul(by, z, out=byz)
-    _mul(a, x, out=ax)
-    _mul(a, y, out=ay)
-    _mul(a, z, out=az)
-    _mul(x, x, out=xx)
-    _mul(y, y, out=yy)
-    _mul(z, z, out=zz)
-    for k, (p, r) in ((0, (yy, zz)), (4, (xx, zz)), (8, (xx, yy))):
-        _add(p, r, out=o[k])
-        _mul(b, o[k], out=o[k])
-        _sub(1.0, o[k], out=o[k])
-    _sub(bxy, az, out=o[1])
-    _add(bxz, ay, out=o[2])
-    _add(bxy, az, out=o[3])
-    _sub(byz, ax, out=o[5])
-    _sub(bxz, ay, out=o[6])
-    _add(byz, ax, out=o[7])
+#: ``R`` (flattened row by row) as a linear map of
+#: ``[1, b xx, b yy, b zz, b xy, b xz, b yz, a x, a y, a z]``:
+#: ``R = I + a [v]x + b (v v^T - |v|^2 I)``.
+_MATRIX_OF_ROTVEC_TERMS = np.zeros((10, 9))
+for _entry, _terms in (
+    (0, ((0, 1), (2, -1), (3, -1))), (4, ((0, 1), (1, -1), (3, -1))),
+    (8, ((0, 1), (1, -1), (2, -1))),
+    (1, ((4, 1), (9, -1))), (2, ((5, 1), (8, 1))), (3, ((4, 1), (9, 1))),
+    (5, ((6, 1), (7, -1))), (6, ((5, 1), (8, -1))), (7, ((6, 1), (7, 1))),
+):
+    for _k, _c in _terms:
+        _MATRIX_OF_ROTVEC_TERMS[_k, _entry] = _c
+
+
+def rotvec_coefficients(theta: np.ndarray, a: np.ndarray, b: np.ndarray,
+                        t: np.ndarray) -> None:
+    """``a = sin(theta) / theta`` and ``b = (1 - cos(theta)) / theta**2`` for positive
+    normal ``theta``, into ``a`` and ``b`` (``t`` is scratch).
+
+    Both come from ``t = tan(theta / 2)``: ``sin(theta) = 2 t / (1 + t^2)`` and
+    ``1 - cos(theta) = t sin(theta)``. NumPy evaluates ``tan`` with SIMD code where
+    ``sin`` and ``cos`` of float64 are scalar (one ``tan`` costs a fifth of a ``sin``
+    here), and both fractions stay accurate to a few ulp at every angle: no cancellation
+    near 0, and near a half turn ``t`` is large but finite (``tan`` of the double
+    nearest ``pi / 2`` is 1.6e16), with ``2 t / (1 + t^2)`` correct to the last bits.
+    """
+    _mul(theta, 0.5, out=t)
+    np.tan(t, out=t)
+    _mul(t, t, out=b)
+    _add(b, 1.0, out=b)
+    _mul(b, theta, out=b)
+    _add(t, t, out=a)
+    _div(a, b, out=a)  # sin(theta) / theta
+    _mul(a, t, out=b)
+    _div(b, theta, out=b)  # t sin(theta) / theta**2
 
 
 def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
-    from rot3d.axis_angle import _rotvec_to_matrix, _sinc
+    from rot3d.axis_angle import _rotvec_to_matrix
 
     def kernel(out: np.ndarray, vb: np.ndarray) -> None:
-        if not finite(vb):
-            _fail(lambda: _checks.as_vectors(whole, "v"))
-        c = vb.T
-        m = out.shape[0]
-        theta = np.empty(m)
-        _sum_of_squares(c, theta, np.empty(m))
+        m = vb.shape[0]
+        w = scratch(17, m)
+        c, p, theta, a, b, t = w[0:3], w[3:13], w[13], w[14], w[15], w[16]
+        np.copyto(c, vb.T)
+        with np.errstate(over="ignore", invalid="ignore"):  # detected below
+            _mul(c, c, out=p[1:4])
+            _add(p[1], p[2], out=theta)
+            _add(theta, p[3], out=theta)
         if not (theta.min() >= _SAFE_MIN and theta.max() <= _SAFE_MAX):
+            if not finite(vb):
+                _fail(lambda: _checks.as_vectors(whole, "v"))
             np.copyto(out, _rotvec_to_matrix(vb).reshape(m, 9))  # zero or extreme rows
             return
         np.sqrt(theta, out=theta)
-        a, b = _rotvec_coefficients(theta, _sinc)
-        _rotvec_matrix_into(out.T, c[0], c[1], c[2], a, b)
+        rotvec_coefficients(theta, a, b, t)
+        bc = p[7:10]  # b x, b y, b z for a moment
+        _mul(c, b, out=bc)
+        _mul(c, bc, out=p[1:4])
+        _mul(c[0], bc[1:], out=p[4:6])
+        _mul(c[1], bc[2], out=p[6])
+        _mul(c, a, out=p[7:10])
+        p[0] = 1.0
+        np.matmul(p.T, _MATRIX_OF_ROTVEC_TERMS, out=out)
 
     return kernel
-
-
-def _rotvec_coefficients(theta: np.ndarray, sinc: Callable[[np.ndarray], np.ndarray]
-                         ) -> tuple[np.ndarray, np.ndarray]:
-    """``a = sinc(t)`` and ``b = 0.5 sinc(t/2)**2`` as in rot3d.axis_angle (the Taylor
-    branch only when a block has a tiny angle)."""
-    if theta.min() < _TAYLOR_MAX:
-        a = sinc(theta)
-        s = sinc(0.5 * theta)
-    else:
-        a = np.sin(theta)
-        _div(a, theta, out=a)
-        h = _mul(0.5, theta)
-        s = np.sin(h)
-        _div(s, h, out=s)
-    b = _mul(0.5, s)
-    _mul(b, s, out=b)
-    return a, b
 
 
 def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:

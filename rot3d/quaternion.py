@@ -221,10 +221,11 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
         # One rotation of many vectors: its matrix once, then R @ v for every row.
         R = quaternion_to_matrix(quat.reshape(4))
         shape = np.broadcast_shapes(quat.shape[:-1], vec.shape[:-1]) + (3,)
-        if not _kernels.finite(vec):
-            as_vectors(vec, "v")  # raises the simple path's error
-        # One BLAS product v R^T (memory-bound: a copy's speed).
-        return np.matmul(vec.reshape(-1, 3), np.ascontiguousarray(R.T)).reshape(shape)
+        out = _kernels.rotate_by_matrix(vec.reshape(-1, 3), R)
+        # A NaN or infinity in v reaches its row of the product (inf * 0 is NaN).
+        if not _kernels.finite(out):
+            as_vectors(vec, "v")  # raises the simple path's error (else: an overflow)
+        return out.reshape(shape)
     return map_rows(_kernels.rotate_kernel(quat, vec), [quat, vec], [(4,), (3,)], (3,))
 
 

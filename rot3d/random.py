@@ -13,6 +13,7 @@ the ball of rotation vectors but the Haar volume element there is
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -94,6 +95,20 @@ def _canonical_sign(q: np.ndarray) -> np.ndarray:
     return quaternion_canonical(q)
 
 
+def _from_gaussian_quaternions(size: tuple[int, ...], rng: np.random.Generator,
+                               convert: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
+    """``convert`` (which normalises) applied to standard normal quaternions of batch
+    shape ``size``. Only if ``convert`` rejects a draw, which happens for a zero row
+    alone (an event of probability zero, but floating point is finite), are the draws
+    redrawn row by row, so a call costs one pass over the draws."""
+    x = rng.standard_normal(size + (4,))
+    try:
+        return convert(x)
+    except ValueError:
+        x, _ = _nonzero_gaussian_rows(x.shape, rng)
+        return convert(x)
+
+
 def random_quaternions(size: Any = None, rng: Any = None) -> np.ndarray:
     """Haar-uniform random rotations as unit quaternions.
 
@@ -113,9 +128,7 @@ def random_quaternions(size: Any = None, rng: Any = None) -> np.ndarray:
     numpy.ndarray, shape size + (4,)
         Canonical unit quaternions ``[w, x, y, z]``.
     """
-    # quaternion_canonical normalises, so the Gaussian draws go in unnormalised
-    x, _ = _nonzero_gaussian_rows(as_size(size) + (4,), as_generator(rng))
-    return _canonical_sign(x)
+    return _from_gaussian_quaternions(as_size(size), as_generator(rng), _canonical_sign)
 
 
 def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
@@ -129,7 +142,8 @@ def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
     """
     from rot3d.quaternion import quaternion_to_matrix
 
-    return quaternion_to_matrix(random_quaternions(size=size, rng=rng))
+    # R(q) = R(-q): the sign of the draws does not matter here.
+    return _from_gaussian_quaternions(as_size(size), as_generator(rng), quaternion_to_matrix)
 
 
 def random_rotations_nd(n: int, size: Any = None, rng: Any = None) -> np.ndarray:
