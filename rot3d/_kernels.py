@@ -715,7 +715,8 @@ def _single_sinc(x: float) -> float:
     if abs(x) < _TAYLOR_MAX:
         x2 = x * x
         return 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)
-    return float(np.sin(x)) / x
+    t = float(np.tan(0.5 * x))
+    return (t + t) / ((1.0 + t * t) * x)
 
 
 def _norm4(v: list[float]) -> float | None:

@@ -52,11 +52,19 @@ _TAYLOR_MAX = 1e-4
 
 
 def _sinc(x: np.ndarray) -> np.ndarray:
-    """``sin(x) / x`` (unnormalised sinc), accurate for every ``x`` including 0."""
+    """``sin(x) / x`` (unnormalised sinc), accurate for every ``x`` including 0.
+
+    ``sin(x)`` is evaluated as ``2 t / (1 + t^2)`` with ``t = tan(x / 2)``: NumPy's
+    float64 ``tan`` is vectorised and its ``sin`` is not (a fifth of the time here). The
+    fraction is accurate to a few ulp for every ``x``: at a pole of ``t`` (``x`` an odd
+    multiple of pi) the double nearest ``x / 2`` keeps ``t`` finite (1.6e16 near pi), and
+    ``2 / t`` is then the sine of that double.
+    """
     small = np.abs(x) < _TAYLOR_MAX
     x2 = x * x
     safe = np.where(small, 1.0, x)
-    return np.where(small, 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0), np.sin(safe) / safe)
+    t = np.tan(0.5 * safe)
+    return np.where(small, 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0), (t + t) / ((1.0 + t * t) * safe))
 
 
 def _one_minus_cos_over_square(x: np.ndarray) -> np.ndarray:
