@@ -156,13 +156,15 @@ def single_canonical(q: Any) -> np.ndarray | None:
     return np.array(_single_canonical(*unit))
 
 
-#: ``R`` (flattened row by row) as a linear map of the products
-#: ``[ww, xx, yy, zz, wx, wy, wz, xy, xz, yz]`` of a unit quaternion:
-#: ``R = (w^2 - |u|^2) I + 2 u u^T + 2 w [u]x``.
+#: ``R`` (flattened row by row) as a linear map of ``[1, xx, yy, zz, wx, wy, wz, xy, xz,
+#: yz]`` (products of a unit quaternion): ``R = I - 2 (|u|^2 I - u u^T) + 2 w [u]x``.
+#: The diagonal is ``1 - 2 (yy + zz)`` and not ``ww + xx - yy - zz``: near the identity
+#: its error is then relative to the small terms, and products of many small rotations
+#: do not drift (chapter 5 measures this).
 _MATRIX_OF_PRODUCTS = np.zeros((10, 9))
 for _entry, _terms in (
-    (0, ((0, 1), (1, 1), (2, -1), (3, -1))), (4, ((0, 1), (1, -1), (2, 1), (3, -1))),
-    (8, ((0, 1), (1, -1), (2, -1), (3, 1))),
+    (0, ((0, 1), (2, -2), (3, -2))), (4, ((0, 1), (1, -2), (3, -2))),
+    (8, ((0, 1), (1, -2), (2, -2))),
     (1, ((7, 2), (6, -2))), (2, ((8, 2), (5, 2))), (3, ((7, 2), (6, 2))),
     (5, ((9, 2), (4, -2))), (6, ((8, 2), (5, -2))), (7, ((9, 2), (4, 2))),
 ):
@@ -186,14 +188,13 @@ def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
         c, p, sq = t[0:4], t[4:14], t[14]
         np.copyto(c, qb.T)
         with np.errstate(over="ignore", invalid="ignore"):  # detected below
-            _quaternion_products(c, p)
+            _mul(c, c, out=p[0:4])
             _add(p[0], p[1], out=sq)
             _add(sq, p[2], out=sq)
             _add(sq, p[3], out=sq)
         if sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX:
-            # The products of q / |q| are those of q divided by |q|^2.
-            _div(1.0, sq, out=sq)
-            _mul(p, sq, out=p)
+            np.sqrt(sq, out=sq)
+            _div(c, sq, out=c)
         else:
             # Zero, subnormal, huge or non-finite rows: the general normalisation.
             try:
@@ -201,7 +202,8 @@ def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
             except ValueError:
                 _fail(lambda: _checks.as_quaternions(whole, name))
             np.copyto(c, unit.T)
-            _quaternion_products(c, p)
+        _quaternion_products(c, p)
+        p[0] = 1.0  # in place of ww, which the diagonal 1 - 2 (yy + zz) does not use
         # One small matrix product assembles all nine entries, written row by row
         # straight into the output (NumPy arithmetic into its strided columns is slow).
         np.matmul(p.T, _MATRIX_OF_PRODUCTS, out=out)
