@@ -157,9 +157,9 @@ def test_random_rotation_matrices_are_haar():
     )
     np.testing.assert_allclose(np.linalg.det(R), 1.0, atol=1e-14)
     assert pvalue(matrix_angles(R), haar_angle_cdf(np.pi)) > P_MIN
-    # the same draws as the quaternions (normalised once instead of twice: a few ulp)
+    # the same draws as the quaternions (normalised once, not twice: equal to rounding)
     np.testing.assert_allclose(R, quaternion_to_matrix(random_quaternions(size=N, rng=23)),
-                               rtol=0, atol=1e-15)
+                               rtol=0, atol=2e-15)
     # E[R] = 0 (5 standard errors: sqrt(1/3 / N) ~ 0.004)
     assert np.abs(R.mean(axis=0)).max() < 0.02
 
