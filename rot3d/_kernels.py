@@ -337,12 +337,18 @@ def single_rotate(q: Any, v: Any) -> np.ndarray | None:
     ])
 
 
+_KRON_MIN_ROWS = 1 << 18
+
+
 def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
     """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, as BLAS products.
 
     A product with an inner dimension of 3 runs far below the memory bandwidth in
-    OpenBLAS; four vectors per row against the block-diagonal ``kron(I4, R^T)`` run at
-    about twice the speed (the extra products are by exact zeros)."""
+    OpenBLAS; from a few 10^5 vectors on, four vectors per row against the
+    block-diagonal ``kron(I4, R^T)`` are faster (measured: 2.9 against 3.4 ms for 10^6;
+    the extra products are by exact zeros). Below that the plain product wins."""
+    if v.shape[0] < _KRON_MIN_ROWS:
+        return np.matmul(v, np.ascontiguousarray(R.T))
     out = np.empty(v.shape)
     whole = v.shape[0] - v.shape[0] % 4
     if whole:

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import rot3d
-from rot3d import _blocks
+from rot3d import _blocks, _kernels
 from rot3d._checks import as_quaternions, as_rotation_matrices
 from rot3d.axis_angle import _axis_angle_from_matrix, _rotvec_from_matrix, _rotvec_to_matrix
 from rot3d.euler import GimbalLockWarning
@@ -216,6 +216,21 @@ def test_one_rotation_of_many_vectors(n):
     np.testing.assert_allclose(got, _rotate(q, v), rtol=0, atol=4e-15 * 10.0 * 3)
     assert rot3d.quaternion_rotate(q[None, None], v).shape == (1, n, 3)
     np.testing.assert_array_equal(rot3d.quaternion_rotate(q[None, None], v)[0], got)
+
+
+def test_one_rotation_of_very_many_vectors_by_the_block_diagonal_product():
+    n = _kernels._KRON_MIN_ROWS + 3  # four vectors per BLAS row, and a remainder of 3
+    q = as_quaternions(_quaternions(1, 8))[0]
+    v = np.random.default_rng(17).standard_normal((n, 3))
+    got = rot3d.quaternion_rotate(q, v)
+    np.testing.assert_allclose(got, _rotate(q, v), rtol=0, atol=4e-15 * 5.0)
+    v[n - 2, 1] = np.inf  # in the remainder
+    with pytest.raises(ValueError, match="v contains NaN or infinite values"):
+        rot3d.quaternion_rotate(q, v)
+    v[n - 2, 1] = 0.0
+    v[7, 0] = np.nan  # in the block-diagonal part
+    with pytest.raises(ValueError, match="v contains NaN or infinite values"):
+        rot3d.quaternion_rotate(q, v)
 
 
 # ------------------------------------------------------------- single rotations
