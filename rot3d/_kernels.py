@@ -347,17 +347,19 @@ def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
     OpenBLAS; from a few 10^5 vectors on, four vectors per row against the
     block-diagonal ``kron(I4, R^T)`` are faster (measured: 2.9 against 3.4 ms for 10^6;
     the extra products are by exact zeros). Below that the plain product wins."""
-    if v.shape[0] < _KRON_MIN_ROWS:
-        return np.matmul(v, np.ascontiguousarray(R.T))
-    out = np.empty(v.shape)
-    whole = v.shape[0] - v.shape[0] % 4
-    if whole:
-        block_diagonal = np.zeros((12, 12))
-        for k in range(0, 12, 3):
-            block_diagonal[k : k + 3, k : k + 3] = R.T
-        np.matmul(v[:whole].reshape(-1, 12), block_diagonal, out=out[:whole].reshape(-1, 12))
-    if whole < v.shape[0]:
-        np.matmul(v[whole:], R.T, out=out[whole:])
+    with np.errstate(invalid="ignore"):  # inf * 0 or inf - inf: the caller rejects v
+        if v.shape[0] < _KRON_MIN_ROWS:
+            return np.matmul(v, np.ascontiguousarray(R.T))
+        out = np.empty(v.shape)
+        whole = v.shape[0] - v.shape[0] % 4
+        if whole:
+            block_diagonal = np.zeros((12, 12))
+            for k in range(0, 12, 3):
+                block_diagonal[k : k + 3, k : k + 3] = R.T
+            np.matmul(v[:whole].reshape(-1, 12), block_diagonal,
+                      out=out[:whole].reshape(-1, 12))
+        if whole < v.shape[0]:
+            np.matmul(v[whole:], R.T, out=out[whole:])
     return out
 
 
