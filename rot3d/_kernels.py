@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks
-from rot3d._blocks import columns, scratch
+from rot3d._blocks import scratch
 
 _mul, _add, _sub, _div = np.multiply, np.add, np.subtract, np.divide
 _SAFE_MIN = _checks._SAFE_SQUARED_MIN
@@ -84,21 +84,33 @@ def _sum_of_squares(c: np.ndarray, sq: np.ndarray, tmp: np.ndarray) -> np.ndarra
     return sq
 
 
-def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str) -> np.ndarray:
-    """``(4, m)`` columns of the normalised quaternions of a ``(m, 4)`` block, equal to
-    ``as_quaternions(block).T``."""
-    c = block.T  # strided views of the components: reading them costs little
-    sq = np.empty(c.shape[1])
-    _sum_of_squares(c, sq, np.empty_like(sq))
+def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,
+                            c: np.ndarray, sq: np.ndarray, tmp: np.ndarray) -> None:
+    """The normalised quaternions of a ``(m, 4)`` block as ``(4, m)`` columns in ``c``,
+    equal to ``as_quaternions(block).T`` (``sq`` is a scratch row, ``tmp`` (4, m)
+    scratch)."""
+    np.copyto(c, block.T)
+    with np.errstate(over="ignore"):  # an overflow to inf is detected below
+        _mul(c, c, out=tmp)  # the four squares in one call, then summed left to right
+    _add(tmp[0], tmp[1], out=sq)
+    _add(sq, tmp[2], out=sq)
+    _add(sq, tmp[3], out=sq)
     if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
         # Zero, subnormal, huge or non-finite rows: the general code handles them.
         try:
             unit = _checks.as_quaternions(block, name)
         except ValueError:
             _fail(lambda: _checks.as_quaternions(whole, name))
-        return columns(unit)
+        np.copyto(c, unit.T)
+        return
     np.sqrt(sq, out=sq)
-    return _div(c, sq)
+    _div(c, sq, out=c)
+
+
+#: ``out = cols.T @ I`` writes the rows of ``out`` from finite columns exactly
+#: (``x * 1 + 0 + ...``), twice as fast as NumPy's transposing copy. Non-finite columns
+#: must take the copy: ``inf * 0`` would spread NaN to the other entries.
+_IDENTITY_3 = np.eye(3)
 
 
 def single_unit_quaternion(q: Any) -> tuple[float, float, float, float] | None:
@@ -293,29 +305,37 @@ def single_multiply(p: Any, q: Any) -> np.ndarray | None:
 
 def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., None]:
     def kernel(out: np.ndarray, qb: np.ndarray, vb: np.ndarray) -> None:
-        w, x, y, z = unit_quaternion_columns(qb, q_whole, "q")
-        if not finite(vb):
-            _fail(lambda: _checks.as_vectors(v_whole, "v"))
-        vx, vy, vz = vb.T
         m = out.shape[0]
-        t = np.empty((5, m))
-        tx, ty, tz, a, b = t
+        t = scratch(16, m)
+        c, v, r, sq, a, b = t[0:4], t[4:7], t[7:10], t[10], t[11], t[12]
+        tx, ty, tz = t[13], t[14], t[15]
+        unit_quaternion_columns(qb, q_whole, "q", c, sq, t[12:16])
+        np.copyto(v, vb.T)  # a (1, 3) block broadcasts
+        w, x, y, z = c
+        vx, vy, vz = v
         # t = 2 u x v, then v' = v + w t + u x t, as quaternion._rotate
-        for dst, (p, r, s, u) in zip((tx, ty, tz), ((y, vz, z, vy), (z, vx, x, vz),
+        for dst, (p, q, s, u) in zip((tx, ty, tz), ((y, vz, z, vy), (z, vx, x, vz),
                                                     (x, vy, y, vx)), strict=True):
-            _mul(p, r, out=a)
+            _mul(p, q, out=a)
             _mul(s, u, out=b)
             _sub(a, b, out=dst)
             _mul(dst, 2.0, out=dst)
-        for dst, vk, tk, (p, r, s, u) in zip(out.T, (vx, vy, vz), (tx, ty, tz),
+        for dst, vk, tk, (p, q, s, u) in zip(r, (vx, vy, vz), (tx, ty, tz),
                                              ((y, tz, z, ty), (z, tx, x, tz),
                                               (x, ty, y, tx)), strict=True):
             _mul(w, tk, out=a)
             _add(vk, a, out=dst)
-            _mul(p, r, out=a)
+            _mul(p, q, out=a)
             _mul(s, u, out=b)
             _sub(a, b, out=a)
             _add(dst, a, out=dst)
+        # A NaN or infinity in v reaches its row of the result.
+        if finite(r):
+            np.matmul(r.T, _IDENTITY_3, out=out)  # exact; see rows_into
+        else:
+            if not finite(v):
+                _fail(lambda: _checks.as_vectors(v_whole, "v"))
+            np.copyto(out, r.T)  # finite input that overflowed, as in the simple formula
 
     return kernel
 
@@ -514,10 +534,10 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
             np.maximum(choice, _mul(larger, j, dtype=np.intp), out=choice)
         # Gather that row by flat indices into the scratch rows: np.where and masked
         # copies branch on every element, which is slow for random rotations.
-        flat, index, columns = rows.reshape(-1), np.empty_like(choice), np.arange(m)
+        flat, index, positions = rows.reshape(-1), np.empty_like(choice), np.arange(m)
         for i, table in enumerate((_MARKLEY_ROWS * stride).T):
             np.take(table, choice, out=index)
-            _add(index, columns, out=index)
+            _add(index, positions, out=index)
             np.take(flat, index, out=q[i], mode="clip")
         sq = tmp[1]
         _sum_of_squares(q, sq, tmp[2])

@@ -36,7 +36,7 @@ from typing import Any, ParamSpec, TypeVar
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import blockwise, map_rows
+from rot3d._blocks import blockwise, columns, map_rows
 from rot3d._checks import as_float_array, as_quaternions, check_trailing_shape
 from rot3d.matrix import rotation_matrix_x, rotation_matrix_y, rotation_matrix_z
 from rot3d.quaternion import matrix_to_quaternion, quaternion_canonical, quaternion_multiply
@@ -191,7 +191,7 @@ def euler_to_matrix(angles: Any, seq: str, *, extrinsic: bool) -> np.ndarray:
     def kernel(out: np.ndarray, block: np.ndarray) -> None:
         if not _kernels.finite(block):
             _as_euler_angles(arr)  # raises the simple path's error
-        cols = _kernels.columns(block)
+        cols = columns(block)
         cos_sin = [(np.cos(a), np.sin(a)) for a in cols]
         entries = _euler_matrix_entries(seq, extrinsic, cos_sin)
         o = np.empty((9, out.shape[0]))
