@@ -383,6 +383,53 @@ def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
     return out
 
 
+def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False
+                     ) -> Callable[..., None]:
+    """Kernel of ``quaternion._quaternion_to_rotvec``: ``2 atan2(|u|, w) u / |u|`` of the
+    canonical unit quaternion, with the axis canonical at an angle of exactly pi.
+    ``unit_canonical=True`` skips normalising and the sign (input from
+    :func:`from_matrix_kernel`)."""
+    from rot3d.quaternion import _quaternion_to_rotvec
+
+    def kernel(out: np.ndarray, qb: np.ndarray) -> None:
+        m = qb.shape[0]
+        t = scratch(13, m)
+        c, sq, tmp, s, f = t[0:4], t[4], t[5:9], t[9], t[10]
+        if unit_canonical:
+            np.copyto(c, qb.T)
+        else:
+            unit_quaternion_columns(qb, whole, name, c, sq, tmp)
+            flip = _flip_mask(c[0], c[1], c[2], c[3])
+            _mul(flip, -2.0, out=f)
+            _add(f, 1.0, out=f)
+            _mul(c, f, out=c)
+        u = c[1:4]
+        _mul(u, u, out=tmp[0:3])
+        _add(tmp[0], tmp[1], out=s)
+        _add(s, tmp[2], out=s)
+        if s.min() < _SAFE_MIN:
+            zero = s == 0
+            if not (zero == ((u[0] == 0) & (u[1] == 0) & (u[2] == 0))).all():
+                # |u| below 1e-154 but not 0: the general code keeps its digits.
+                np.copyto(out, _quaternion_to_rotvec(qb))
+                return
+            s[zero] = 1.0  # the identity: u = 0, so the rotation vector is 0
+        np.sqrt(s, out=s)
+        np.arctan2(s, c[0], out=f)
+        _add(f, f, out=f)  # the angle
+        at_pi = f == np.pi
+        _div(f, s, out=s)
+        r = tmp[0:3]
+        _mul(u, s, out=r)
+        np.matmul(r.T, _IDENTITY_3, out=out)  # finite: exact (see _IDENTITY_3)
+        if at_pi.any():
+            from rot3d.axis_angle import _canonical_axes
+
+            out[at_pi] = _canonical_axes(out[at_pi])
+
+    return kernel
+
+
 # ---------------------------------------------------------------------- matrices
 
 

@@ -321,8 +321,10 @@ def matrix_to_rotvec(
         axis, angle = single
         return np.array([a * angle for a in axis])
     arr, tol = _prepare_matrices(R, atol)
-    check = _matrix_check(tol, bool(validate))
-    return blockwise(lambda m: _rotvec_from_matrix(check(m)), [arr], [(3, 3)], [(3,)])
+    # Through the canonical quaternion (Markley's method, accurate at every angle): two
+    # fast kernels instead of the axis-angle algorithm of _rotvec_from_matrix.
+    q = map_rows(_kernels.from_matrix_kernel(arr, tol, bool(validate)), [arr], [(3, 3)], (4,))
+    return map_rows(_kernels.to_rotvec_kernel(q, "q", unit_canonical=True), [q], [(4,)], (3,))
 
 
 def _rotvec_from_matrix(R: np.ndarray) -> np.ndarray:

@@ -464,7 +464,7 @@ def quaternion_to_rotvec(q: Any) -> np.ndarray:
     numpy.ndarray, shape (..., 3)
     """
     arr = _kernels.prepare(q, "q", (4,))
-    return blockwise(_quaternion_to_rotvec, [arr], [(4,)], [(3,)])
+    return map_rows(_kernels.to_rotvec_kernel(arr, "q"), [arr], [(4,)], (3,))
 
 
 def _quaternion_to_rotvec(q: np.ndarray) -> np.ndarray:

@@ -3,9 +3,10 @@ rotation, ``validate=False``) give the results of the simple whole-array code.
 
 Kernels that evaluate element-wise give the very same bits. Kernels that assemble their
 result with a small BLAS matrix product (quaternion -> matrix, rotation vector -> matrix,
-matrix -> quaternion, canonical quaternions, the quaternion product) round differently
-(fused multiply-adds, another order of summation), so they are compared to 2e-15: both
-roundings are that close to the exact value (checked in 100-bit arithmetic)."""
+matrix -> quaternion and rotation vector, canonical quaternions, the quaternion product)
+round differently (fused multiply-adds, another order of summation), so they are
+compared to 2e-15: both roundings are that close to the exact value (checked in 100-bit
+arithmetic)."""
 
 from __future__ import annotations
 
@@ -76,9 +77,10 @@ def test_matrix_kernels_equal_the_simple_formulas(n):
     got_axis, got_angle = rot3d.matrix_to_axis_angle(R)
     np.testing.assert_array_equal(got_axis, axis)
     np.testing.assert_array_equal(got_angle, angle)
-    np.testing.assert_array_equal(rot3d.matrix_to_rotvec(R), _rotvec_from_matrix(R))
+    # matrix -> rotation vector goes through the quaternion kernels
+    _close(rot3d.matrix_to_rotvec(R), _rotvec_from_matrix(R))
     np.testing.assert_array_equal(rot3d.matrix_to_rotvec(R, validate=False),
-                                  _rotvec_from_matrix(R))
+                                  rot3d.matrix_to_rotvec(R))
 
 
 @pytest.mark.parametrize("n", SIZES)
@@ -115,7 +117,7 @@ def test_special_matrices_in_a_large_batch_match_the_simple_path():
     for R in specials:
         stack = np.broadcast_to(R, (2 * B + 3, 3, 3)).copy()
         np.testing.assert_array_equal(rot3d.matrix_to_quaternion(stack), _from_matrix(stack))
-        np.testing.assert_array_equal(rot3d.matrix_to_rotvec(stack), _rotvec_from_matrix(stack))
+        _close(rot3d.matrix_to_rotvec(stack), _rotvec_from_matrix(stack))
 
 
 def test_extreme_quaternions_in_a_large_batch_take_the_general_code():
@@ -261,7 +263,7 @@ def test_single_rotation_paths_equal_the_batch_of_one():
         for k, (fn, args) in enumerate(cases):
             single = fn(*args)
             batch = fn(*(a[None] for a in args))[0]
-            if k in (0, 1, 3, 4, 6, 8):  # BLAS-assembled kernels: equal to rounding
+            if k in (0, 1, 3, 4, 5, 6, 8):  # BLAS-assembled kernels: equal to rounding
                 np.testing.assert_allclose(single, batch, rtol=0, atol=4e-15)
             else:
                 np.testing.assert_array_equal(single, batch)
@@ -350,8 +352,7 @@ def test_single_rotation_paths_at_hard_angles():
         mats.append(rot3d.axis_angle_to_matrix(u, angle))
         mats.append(rot3d.axis_angle_to_matrix(-u, angle))
     for R in mats:
-        np.testing.assert_array_equal(rot3d.matrix_to_rotvec(R),
-                                      rot3d.matrix_to_rotvec(R[None])[0])
+        _close(rot3d.matrix_to_rotvec(R), rot3d.matrix_to_rotvec(R[None])[0])
         _close(rot3d.matrix_to_quaternion(R), rot3d.matrix_to_quaternion(R[None])[0])
         axis, angle = rot3d.matrix_to_axis_angle(R)
         axes, angles = rot3d.matrix_to_axis_angle(R[None])
