@@ -430,6 +430,94 @@ def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False
     return kernel
 
 
+def sinc_into(x: np.ndarray, out: np.ndarray, tmp: np.ndarray) -> None:
+    """``rot3d.axis_angle._sinc(x)`` into ``out`` with the same operations (``tmp`` is
+    ``(2, m)`` scratch; ``out`` may be ``x``)."""
+    if np.abs(x, out=tmp[0]).min() < _TAYLOR_MAX:
+        from rot3d.axis_angle import _sinc
+
+        np.copyto(out, _sinc(x))
+        return
+    t, den = tmp
+    _mul(x, 0.5, out=t)
+    np.tan(t, out=t)
+    _mul(t, t, out=den)
+    _add(1.0, den, out=den)
+    _mul(den, x, out=den)
+    _add(t, t, out=t)
+    _div(t, den, out=out)
+
+
+def _norms_into(c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> bool:
+    """Euclidean norms of the ``(4, m)`` columns ``c`` into ``norm``, summed left to
+    right as :func:`rot3d._checks.squared_norm`; False if some norm needs the rescaled
+    path of :func:`rot3d._checks.safe_norm` (an exact 0 does not)."""
+    with np.errstate(over="ignore"):
+        _mul(c, c, out=tmp)
+    _add(tmp[0], tmp[1], out=norm)
+    _add(norm, tmp[2], out=norm)
+    _add(norm, tmp[3], out=norm)
+    if not norm.max() <= _SAFE_MAX:
+        return False
+    if norm.min() < _SAFE_MIN:
+        zero = norm == 0
+        exact = (c[0] == 0) & (c[1] == 0) & (c[2] == 0) & (c[3] == 0)
+        if not (zero == exact).all() or norm[~zero].min(initial=_SAFE_MIN) < _SAFE_MIN:
+            return False
+    np.sqrt(norm, out=norm)
+    return True
+
+
+def slerp_kernel(p_whole: np.ndarray, q_whole: np.ndarray, t_whole: np.ndarray
+                 ) -> Callable[..., None]:
+    """Kernel of ``quaternion._slerp``, with the same operations in the same order."""
+    from rot3d.quaternion import _slerp
+
+    def kernel(out: np.ndarray, pb: np.ndarray, qb: np.ndarray, tb: np.ndarray) -> None:
+        m = out.shape[0]
+        w = scratch(30, m)
+        a, b, d, e, tmp = w[0:4], w[4:8], w[8:12], w[12:16], w[16:20]
+        dot, nd, ne, omega, s_omega, t, u, wa, wb, sq = w[20:30]
+        unit_quaternion_columns(pb, p_whole, "p", a, sq, tmp)
+        unit_quaternion_columns(qb, q_whole, "q", b, sq, tmp)
+        np.copyto(t, tb[:, 0])  # a (1, 1) block broadcasts
+        if not finite(t):
+            _fail(lambda: _checks.as_angles(t_whole, "t"))
+        _mul(a, b, out=tmp)
+        _add(tmp[0], tmp[1], out=dot)
+        _add(dot, tmp[2], out=dot)
+        _add(dot, tmp[3], out=dot)
+        _mul(np.less(dot, 0.0), -2.0, out=dot)  # -q where the dot product is negative
+        _add(dot, 1.0, out=dot)
+        _mul(b, dot, out=b)
+        _sub(b, a, out=d)
+        _add(b, a, out=e)
+        if not (_norms_into(d, nd, tmp) and _norms_into(e, ne, tmp)):
+            np.copyto(out, _slerp(pb, qb, tb[:, 0]))  # tiny differences: the general code
+            return
+        np.arctan2(nd, ne, out=omega)
+        _mul(2.0, omega, out=omega)
+        sinc_into(omega, s_omega, tmp[0:2])
+        for weight, factor in ((wa, None), (wb, t)):
+            if factor is None:
+                _sub(1.0, t, out=u)
+                factor = u
+            _mul(factor, omega, out=weight)
+            sinc_into(weight, weight, tmp[0:2])
+            _mul(factor, weight, out=weight)
+            _div(weight, s_omega, out=weight)
+        _mul(wa, a, out=d)
+        _mul(wb, b, out=e)
+        _add(d, e, out=d)
+        if not _norms_into(d, sq, tmp):
+            np.copyto(out, _slerp(pb, qb, tb[:, 0]))
+            return
+        _div(d, sq, out=d)
+        np.matmul(d.T, _IDENTITY_4, out=out)  # finite: exact (see _IDENTITY_3)
+
+    return kernel
+
+
 # ---------------------------------------------------------------------- matrices
 
 

@@ -598,7 +598,7 @@ def slerp(p: Any, q: Any, t: Any) -> np.ndarray:
     a = _kernels.prepare(p, "p", (4,))
     b = _kernels.prepare(q, "q", (4,))
     tt = as_real_array(t, "t")
-    return blockwise(_slerp, [a, b, tt], [(4,), (4,), ()], [(4,)])
+    return map_rows(_kernels.slerp_kernel(a, b, tt), [a, b, tt], [(4,), (4,), ()], (4,))
 
 
 def _slerp(p: np.ndarray, q: np.ndarray, t: np.ndarray) -> np.ndarray:
