@@ -101,14 +101,17 @@ def scratch(k: int, m: int, slot: int = 0, full: bool = False) -> np.ndarray:
     need = k * stride + _ALIGN // 8
     if need > _CACHED_SCRATCH:
         buf = np.empty(need)
+        offset = (-buf.ctypes.data % _ALIGN) // 8
     else:
         cache = getattr(_scratch, "buffers", None)
         if cache is None:
             cache = _scratch.buffers = {}
-        buf = cache.get(slot)
-        if buf is None or buf.size < need:
-            buf = cache[slot] = np.empty(max(need, _CACHED_SCRATCH // 4))
-    offset = (-buf.ctypes.data % _ALIGN) // 8
+        entry = cache.get(slot)
+        if entry is None or entry[0].size < need:
+            fresh = np.empty(max(need, _CACHED_SCRATCH // 4))
+            # reading the address costs microseconds: once per buffer
+            entry = cache[slot] = (fresh, (-fresh.ctypes.data % _ALIGN) // 8)
+        buf, offset = entry
     rows = buf[offset : offset + k * stride].reshape(k, stride)
     return rows if full else rows[:, :m]
 
