@@ -11,8 +11,8 @@ them fast on this kind of hardware, each measured:
   contiguous rows): results that are linear in a few products (a rotation matrix, the
   Hamilton product, Markley's matrix) are assembled by one small BLAS matrix product
   that writes the output rows directly;
-- no per-element branches (``np.where`` or masked writes on random data): selections
-  are products with +-1 or flat gathers;
+- no per-element branches (``np.where`` or masked writes on random data): signs are
+  products with +-1, selections sums of products with one-hot weights;
 - ``tan`` instead of ``sin`` and ``cos`` (NumPy's float64 ``tan`` is vectorised, its
   ``sin`` and ``cos`` are not).
 
@@ -650,10 +650,8 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
 
     def kernel(out: np.ndarray, Rb: np.ndarray) -> None:
         m = out.shape[0]
-        rows = scratch(26, m, full=True)
-        stride = rows.shape[1]
-        w = rows[:, :m]
-        K, q, tmp, c = w[0:10], w[10:14], w[14:17], w[17:26]
+        w = scratch(30, m)
+        K, q, tmp, c, h = w[0:10], w[10:14], w[14:17], w[17:26], w[26:30]
         if validate:
             np.copyto(c, Rb.T)
             _check_rotation_columns(c, atol, validate, check, tmp)
@@ -662,18 +660,29 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
         # larger: the row of the first largest diagonal entry, as argmax.
         best = tmp[0]
         np.copyto(best, K[0])
-        choice = np.zeros(m, dtype=np.intp)
+        larger = [np.greater(K[0], best)]  # all False
         for j in (1, 2, 3):
-            larger = np.greater(K[j], best)
+            larger.append(np.greater(K[j], best))
             np.maximum(best, K[j], out=best)
-            np.maximum(choice, _mul(larger, j, dtype=np.intp), out=choice)
-        # Gather that row by flat indices into the scratch rows: np.where and masked
-        # copies branch on every element, which is slow for random rotations.
-        flat, index, positions = rows.reshape(-1), np.empty_like(choice), np.arange(m)
-        for i, table in enumerate((_MARKLEY_ROWS * stride).T):
-            np.take(table, choice, out=index)
-            _add(index, positions, out=index)
-            np.take(flat, index, out=q[i], mode="clip")
+        # One-hot weights (the last j that was larger), and the chosen row as the sum of
+        # the rows times their weights: exact (x * 1 + 0 + ...), and unlike np.where,
+        # masked copies or a gather it does not branch per element.
+        weights = h[0:4]
+        taken = larger[3]
+        np.copyto(weights[3], taken)
+        for j in (2, 1):
+            np.greater(larger[j], taken, out=larger[j])
+            np.copyto(weights[j], larger[j])
+            np.logical_or(taken, larger[j], out=taken)
+        np.logical_not(taken, out=taken)
+        np.copyto(weights[0], taken)
+        with np.errstate(invalid="ignore"):  # inf * 0 for non-finite R: detected below
+            for i in range(4):
+                entries = _MARKLEY_ROWS[:, i]
+                _mul(K[entries[0]], weights[0], out=q[i])
+                for k in (1, 2, 3):
+                    _mul(K[entries[k]], weights[k], out=tmp[1])
+                    _add(q[i], tmp[1], out=q[i])
         sq = tmp[1]
         _sum_of_squares(q, sq, tmp[2])
         # A NaN or infinity anywhere in R reaches every row of K, so also this sum.
