@@ -257,29 +257,33 @@ def _product(o: np.ndarray, p: np.ndarray, q: np.ndarray, t: np.ndarray) -> None
             (_add if sign > 0 else _sub)(row, t, out=row)
 
 
-#: The Hamilton product ``p q`` as a linear map of the sixteen products ``p_i q_j``
-#: (row ``4 i + j``).
-_HAMILTON = np.zeros((16, 4))
-for (_i, _j), (_k, _sign) in {
-    (0, 0): (0, 1), (1, 1): (0, -1), (2, 2): (0, -1), (3, 3): (0, -1),
-    (0, 1): (1, 1), (1, 0): (1, 1), (2, 3): (1, 1), (3, 2): (1, -1),
-    (0, 2): (2, 1), (1, 3): (2, -1), (2, 0): (2, 1), (3, 1): (2, 1),
-    (0, 3): (3, 1), (1, 2): (3, 1), (2, 1): (3, -1), (3, 0): (3, 1),
-}.items():
-    _HAMILTON[4 * _i + _j, _k] = _sign
+def _complex_pairs(block: np.ndarray) -> np.ndarray:
+    """A ``(m, 4)`` float block as ``(m, 2)`` complex128: ``[w + x i, y + z i]`` (a view
+    when the rows are contiguous)."""
+    if block.strides[-1] != 8 or block.strides[0] % 16:
+        block = np.ascontiguousarray(block)
+    return block.view(np.complex128)
 
 
 def multiply_kernel(p_whole: np.ndarray, q_whole: np.ndarray) -> Callable[..., None]:
     def kernel(out: np.ndarray, pb: np.ndarray, qb: np.ndarray) -> None:
+        # Cayley-Dickson: with p = a1 + a2 j and q = b1 + b2 j for complex a1 = w + x i,
+        # a2 = y + z i (and j z = conj(z) j), the Hamilton product is
+        #   p q = (a1 b1 - a2 conj(b2)) + (a1 b2 + a2 conj(b1)) j.
+        # NumPy multiplies complex128 arrays in one vectorised call each: six calls
+        # instead of the 28 real operations.
+        a, b, o = _complex_pairs(pb), _complex_pairs(qb), out.view(np.complex128)
         m = out.shape[0]
-        t = scratch(24, m)
-        pc, qc, products = t[0:4], t[4:8], t[8:24]
-        np.copyto(pc, pb.T)  # a (1, 4) block broadcasts
-        np.copyto(qc, qb.T)
+        t = np.empty(m, dtype=np.complex128)
         with np.errstate(over="ignore", invalid="ignore"):  # detected below
-            for i in range(4):
-                _mul(pc[i], qc, out=products[4 * i : 4 * i + 4])
-            np.matmul(products.T, _HAMILTON, out=out)
+            np.multiply(a[:, 0], b[:, 0], out=o[:, 0])
+            np.conjugate(b[:, 1], out=t)
+            np.multiply(a[:, 1], t, out=t)
+            np.subtract(o[:, 0], t, out=o[:, 0])
+            np.multiply(a[:, 0], b[:, 1], out=o[:, 1])
+            np.conjugate(b[:, 0], out=t)
+            np.multiply(a[:, 1], t, out=t)
+            np.add(o[:, 1], t, out=o[:, 1])
         # A NaN or infinity in p or q reaches its row of the result (inf * 0 is NaN).
         if not finite(out):
             _checks.as_float_array(p_whole, "p")  # raise the simple path's error;

@@ -3,10 +3,11 @@ rotation, ``validate=False``) give the results of the simple whole-array code.
 
 Kernels that evaluate element-wise give the very same bits. Kernels that assemble their
 result with a small BLAS matrix product (quaternion -> matrix, rotation vector -> matrix,
-matrix -> quaternion and rotation vector, canonical quaternions, the quaternion product)
-round differently (fused multiply-adds, another order of summation), so they are
-compared to 2e-15: both roundings are that close to the exact value (checked in 100-bit
-arithmetic)."""
+matrix -> quaternion and rotation vector, canonical quaternions) round differently
+(fused multiply-adds, another order of summation), so they are compared to 2e-15: both
+roundings are that close to the exact value (checked in 100-bit arithmetic). The
+quaternion product runs in complex arithmetic (another grouping of its sums) and is
+compared to a few ulp of ``|p| |q|``."""
 
 from __future__ import annotations
 
@@ -40,6 +41,16 @@ def _close(actual: np.ndarray, expected: np.ndarray) -> None:
     np.testing.assert_allclose(actual, expected, rtol=0, atol=2e-15)
 
 
+def _close_product(actual: np.ndarray, p: np.ndarray, q: np.ndarray) -> None:
+    """The kernel's Hamilton product (complex arithmetic, another grouping of the sums)
+    against ``_multiply``: to a few ulp of ``|p| |q|`` (``|p q| = |p| |q|``)."""
+    expected = _multiply(p, q)
+    scale = np.linalg.norm(p, axis=-1) * np.linalg.norm(q, axis=-1)
+    error = np.abs(actual - expected).max(axis=-1)
+    assert actual.shape == expected.shape
+    assert (error <= 4 * np.finfo(float).eps * scale).all(), error.max()
+
+
 def _matrices(n: int, seed: int = 1) -> np.ndarray:
     return _to_matrix(as_quaternions(_quaternions(n, seed)))
 
@@ -60,7 +71,7 @@ def test_quaternion_kernels_equal_the_simple_formulas(n):
     v = np.random.default_rng(3).standard_normal((n, 3))
     unit = as_quaternions(q)
     _close(rot3d.quaternion_to_matrix(q), _to_matrix(unit))
-    _close(rot3d.quaternion_multiply(p, q), _multiply(p, q))
+    _close_product(rot3d.quaternion_multiply(p, q), p, q)
     np.testing.assert_array_equal(rot3d.quaternion_rotate(q, v), _rotate(unit, v))
     _close(rot3d.quaternion_canonical(q), _canonical(unit))
     assert not np.signbit(rot3d.quaternion_canonical(q)[..., 0]).any()
@@ -194,14 +205,12 @@ def test_broadcast_shapes_through_the_kernels():
     n = B + 3
     q = _quaternions(2 * 3 * n).reshape(2, 3, n, 4)
     p = _quaternions(3 * n, 7).reshape(3, n, 4)
-    flat = _multiply(np.broadcast_to(p, q.shape).reshape(-1, 4), q.reshape(-1, 4))
-    np.testing.assert_array_equal(rot3d.quaternion_multiply(p, q), flat.reshape(q.shape))
+    _close_product(rot3d.quaternion_multiply(p, q), np.broadcast_to(p, q.shape), q)
     one = _quaternions(1, 3)[0]
-    np.testing.assert_array_equal(rot3d.quaternion_multiply(one, q),
-                                  _multiply(one, q.reshape(-1, 4)).reshape(q.shape))
+    _close_product(rot3d.quaternion_multiply(one, q), np.broadcast_to(one, q.shape), q)
     # A partial broadcast, (3, 1) against (1, n): materialised, same result.
     a, b = _quaternions(3, 4)[:, None, :], _quaternions(n, 5)[None, :, :]
-    np.testing.assert_array_equal(rot3d.quaternion_multiply(a, b), _multiply(a, b))
+    _close_product(rot3d.quaternion_multiply(a, b), *np.broadcast_arrays(a, b))
     R = rot3d.quaternion_to_matrix(q)
     assert R.shape == (2, 3, n, 3, 3)
     np.testing.assert_array_equal(R.reshape(-1, 3, 3),
@@ -263,7 +272,10 @@ def test_single_rotation_paths_equal_the_batch_of_one():
         for k, (fn, args) in enumerate(cases):
             single = fn(*args)
             batch = fn(*(a[None] for a in args))[0]
-            if k in (0, 1, 3, 4, 5, 6, 8):  # BLAS-assembled kernels: equal to rounding
+            if k == 1:  # the product of non-unit quaternions: relative to |p| |q|
+                _close_product(batch[None], p[i][None], q[i][None])
+                _close_product(single[None], p[i][None], q[i][None])
+            elif k in (0, 3, 4, 5, 6, 8):  # BLAS-assembled kernels: equal to rounding
                 np.testing.assert_allclose(single, batch, rtol=0, atol=4e-15)
             else:
                 np.testing.assert_array_equal(single, batch)
@@ -376,8 +388,8 @@ def test_non_contiguous_integer_and_read_only_inputs():
     frozen.setflags(write=False)
     for x in (strided, fortran, frozen):
         _close(rot3d.quaternion_to_matrix(x), _to_matrix(as_quaternions(np.ascontiguousarray(x))))
-        _close(rot3d.quaternion_multiply(x, x),
-               _multiply(np.ascontiguousarray(x), np.ascontiguousarray(x)))
+        _close_product(rot3d.quaternion_multiply(x, x), np.ascontiguousarray(x),
+                       np.ascontiguousarray(x))
     ints = np.random.default_rng(15).integers(-5, 6, (n, 4))
     ints[ints[:, 0] == 0, 0] = 1
     _close(rot3d.quaternion_to_matrix(ints), _to_matrix(as_quaternions(ints.astype(float))))
