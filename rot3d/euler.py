@@ -404,6 +404,49 @@ def _warn_gimbal_lock(locked: np.ndarray, seq: str, stacklevel: int) -> None:
         )
 
 
+def _single_euler_angles_and_locks(
+    q: np.ndarray, i: int, j: int, k: int, proper: bool, sign: int, extrinsic: bool
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_euler_angles_and_locks` for one quaternion: the same operations on Python
+    floats, with the ``hypot`` and ``atan2`` of NumPy (called on small arrays, so that the
+    bits are those of a batch)."""
+    w, qi, qj, qk = float(q[0]), float(q[i]), float(q[j]), sign * float(q[k])
+    if proper:
+        a, b, c, d = w, qi, qj, qk
+    else:
+        a, b, c, d = w - qj, qi + qk, qj + w, qk - qi
+    norm_ab, norm_cd = np.hypot((a, c), (b, d)).tolist()
+    low, high = min(norm_ab, norm_cd), max(norm_ab, norm_cd)
+    if proper:
+        y, x = norm_cd, norm_ab
+        lock_near_low, lock_near_high = 0.0, np.pi
+    else:
+        total = norm_ab + norm_cd
+        y, x = 4.0 * (w * qj - qi * qk), total * total
+        lock_near_low, lock_near_high = -0.5 * np.pi, 0.5 * np.pi
+    half_sum, half_diff, half_middle, half_distance = np.arctan2(
+        (b, d, y, low), (a, c, x, high)).tolist()
+    middle = 2.0 * half_middle
+    first = half_sum - half_diff
+    third = half_sum + half_diff
+    near_low = norm_cd <= norm_ab
+    locked = 2.0 * half_distance <= GIMBAL_LOCK_TOLERANCE
+    if locked:
+        whole = 2.0 * half_sum if near_low else 2.0 * half_diff
+        if extrinsic:
+            first, third = (whole if near_low else -whole), 0.0
+        else:
+            first, third = 0.0, whole
+        middle = lock_near_low if near_low else lock_near_high
+    if not proper:
+        third = sign * third
+    turn = 2.0 * np.pi
+    first = first - turn * (first > np.pi) + turn * (first <= -np.pi)
+    third = third - turn * (third > np.pi) + turn * (third <= -np.pi)
+    ordered = [first, middle, third] if extrinsic else [third, middle, first]
+    return np.array(ordered), np.array(locked)
+
+
 def _euler_angles_and_locks(
     q: np.ndarray, seq: str, extrinsic: bool
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -419,9 +462,9 @@ def _euler_angles_and_locks(
         k = 6 - i - j  # the axis missing from the sequence
     sign = (i - j) * (j - k) * (k - i) // 2  # +1 for a cyclic order of (i, j, k), else -1
 
-    # [()] turns the 0-d components of a single quaternion into NumPy scalars, whose
-    # arithmetic is much cheaper than that of 0-d arrays (and gives the same bits).
-    w, qi, qj, qk = q[..., 0][()], q[..., i][()], q[..., j][()], sign * q[..., k][()]
+    if q.shape == (4,):
+        return _single_euler_angles_and_locks(q, i, j, k, proper, sign, extrinsic)
+    w, qi, qj, qk = q[..., 0], q[..., i], q[..., j], sign * q[..., k]
     if proper:
         a, b, c, d = w, qi, qj, qk
     else:
@@ -468,8 +511,6 @@ def _euler_angles_and_locks(
     first = _wrap_to_pi(first)
     third = _wrap_to_pi(third)
     ordered = [first, middle, third] if extrinsic else [third, middle, first]
-    if np.ndim(first) == 0:  # a single rotation: no stacking machinery
-        return np.array(ordered, dtype=np.float64), locked
     return np.stack(ordered, axis=-1), locked
 
 
