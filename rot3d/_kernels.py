@@ -633,13 +633,16 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     """``out`` (m, 4) = the canonical unit quaternions of the columns ``q`` (4, m) of
     norms ``norm``, without negative zeros.
 
-    The sign and the normalisation are one product with ``+-1 / norm`` (an exact
-    negation where a masked one would branch on every element, which is slow for random
-    rotations), and a product with the identity (exact) writes the rows of ``out``."""
-    flip = _flip_mask(q[0], q[1], q[2], q[3])
-    _mul(flip, -2.0, out=sign)
-    _add(sign, 1.0, out=sign)
-    _div(sign, norm, out=sign)
+    The sign and the normalisation are one product with ``+-1 / norm`` (``copysign``: an
+    exact negation where a masked one would branch on every element, which is slow for
+    random rotations), and a product with the identity (exact) writes the rows of
+    ``out``."""
+    _div(1.0, norm, out=sign)
+    if (q[0] == 0).any():  # the full rule: the first non-zero component positive
+        flip = canonical_flip(q[0], q[1], q[2], q[3])
+        np.copysign(sign, np.subtract(0.5, flip), out=sign)
+    else:
+        np.copysign(sign, q[0], out=sign)  # w != 0: the sign of w
     _mul(q, sign, out=q)
     np.matmul(q.T, _IDENTITY_4, out=out)
     _add(out, 0.0, out=out)
