@@ -125,11 +125,6 @@ def columns(block: np.ndarray, slot: int = 0) -> np.ndarray:
     return cols
 
 
-def is_single(x: object, shape: tuple[int, ...]) -> bool:
-    """True for a float64 array of exactly ``shape`` (the scalar fast paths' input)."""
-    return type(x) is np.ndarray and x.shape == shape and x.dtype == np.float64
-
-
 def blockwise(
     fn: Callable[..., Any],
     inputs: Sequence[np.ndarray],

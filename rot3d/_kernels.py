@@ -239,24 +239,6 @@ def single_to_matrix(q: Any) -> np.ndarray | None:
     ])
 
 
-def _product(o: np.ndarray, p: np.ndarray, q: np.ndarray, t: np.ndarray) -> None:
-    """Hamilton product of column arrays into ``o`` (4, m), in the order of the simple
-    formula ``pw qw - px qx - py qy - pz qz`` etc. (left to right)."""
-    pw, px, py, pz = p
-    qw, qx, qy, qz = q
-    terms = (
-        ((pw, qw, 1), (px, qx, -1), (py, qy, -1), (pz, qz, -1)),
-        ((pw, qx, 1), (px, qw, 1), (py, qz, 1), (pz, qy, -1)),
-        ((pw, qy, 1), (px, qz, -1), (py, qw, 1), (pz, qx, 1)),
-        ((pw, qz, 1), (px, qy, 1), (py, qx, -1), (pz, qw, 1)),
-    )
-    for row, ((a0, b0, _), *rest) in zip(o, terms, strict=True):
-        _mul(a0, b0, out=row)
-        for a, b, sign in rest:
-            _mul(a, b, out=t)
-            (_add if sign > 0 else _sub)(row, t, out=row)
-
-
 def _complex_pairs(block: np.ndarray) -> np.ndarray:
     """A ``(m, 4)`` float block as ``(m, 2)`` complex128: ``[w + x i, y + z i]`` (a view
     when the rows are contiguous)."""
@@ -335,7 +317,7 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
             _add(dst, a, out=dst)
         # A NaN or infinity in v reaches its row of the result.
         if finite(r):
-            np.matmul(r.T, _IDENTITY_3, out=out)  # exact; see rows_into
+            np.matmul(r.T, _IDENTITY_3, out=out)  # exact; see _IDENTITY_3
         else:
             if not finite(v):
                 _fail(lambda: _checks.as_vectors(v_whole, "v"))
