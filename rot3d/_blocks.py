@@ -81,21 +81,19 @@ def map_rows(
 
 
 _ALIGN = 64  # bytes: a cache line, and the width of an AVX-512 register
-_CACHED_SCRATCH = 1 << 20  # float64 entries kept per thread and slot (8 MiB)
+_CACHED_SCRATCH = 1 << 20  # float64 entries kept per thread (8 MiB)
 _scratch = threading.local()
 
 
-def scratch(k: int, m: int, slot: int = 0, full: bool = False) -> np.ndarray:
+def scratch(k: int, m: int) -> np.ndarray:
     """``k`` rows of ``m`` float64 scratch entries, each row starting on a 64-byte
     boundary.
 
     NumPy's own arrays start on 16-byte boundaries; on a CPU with 64-byte vector
     registers, arithmetic on a misaligned row runs at about half the speed (every load
     straddles two cache lines). The memory is reused between calls (one buffer per
-    thread and ``slot``), so a kernel must not hold rows of a slot while it calls code
-    that takes rows of the same slot, and must copy its results out before returning.
-    ``full=True`` returns the whole ``(k, stride)`` rows, of which the first ``m``
-    entries of each are the scratch proper (for flat indexing).
+    thread), so a kernel must not hold its rows while it calls code that takes rows, and
+    must copy its results out before returning.
     """
     stride = -(-m // 8) * 8 + 8  # whole cache lines, plus one so rows do not alias
     need = k * stride + _ALIGN // 8
@@ -103,24 +101,20 @@ def scratch(k: int, m: int, slot: int = 0, full: bool = False) -> np.ndarray:
         buf = np.empty(need)
         offset = (-buf.ctypes.data % _ALIGN) // 8
     else:
-        cache = getattr(_scratch, "buffers", None)
-        if cache is None:
-            cache = _scratch.buffers = {}
-        entry = cache.get(slot)
-        if entry is None or entry[0].size < need:
+        cached = getattr(_scratch, "buffer", None)
+        if cached is None or cached[0].size < need:
             fresh = np.empty(max(need, _CACHED_SCRATCH // 4))
             # reading the address costs microseconds: once per buffer
-            entry = cache[slot] = (fresh, (-fresh.ctypes.data % _ALIGN) // 8)
-        buf, offset = entry
-    rows = buf[offset : offset + k * stride].reshape(k, stride)
-    return rows if full else rows[:, :m]
+            cached = _scratch.buffer = (fresh, (-fresh.ctypes.data % _ALIGN) // 8)
+        buf, offset = cached
+    return buf[offset : offset + k * stride].reshape(k, stride)[:, :m]
 
 
-def columns(block: np.ndarray, slot: int = 0) -> np.ndarray:
+def columns(block: np.ndarray) -> np.ndarray:
     """The components of a ``(m, k)`` block as a ``(k, m)`` array of aligned rows (a
-    transposed copy in :func:`scratch` memory of ``slot``), so that the arithmetic runs
-    on contiguous memory."""
-    cols = scratch(block.shape[1], block.shape[0], slot)
+    transposed copy in :func:`scratch` memory), so that the arithmetic runs on
+    contiguous memory."""
+    cols = scratch(block.shape[1], block.shape[0])
     np.copyto(cols, block.T)
     return cols
 

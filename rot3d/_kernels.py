@@ -75,13 +75,34 @@ def _fail(check: Callable[[], Any]) -> None:
 
 
 def _sum_of_squares(c: np.ndarray, sq: np.ndarray, tmp: np.ndarray) -> np.ndarray:
-    """``c[0]**2 + c[1]**2 + ...`` left to right, as :func:`rot3d._checks.squared_norm`."""
+    """``c[0]**2 + c[1]**2 + ...`` of the ``(k, m)`` columns ``c`` into ``sq``: the ``k``
+    squares in one call into the ``(k, m)`` scratch ``tmp``, then summed left to right,
+    as :func:`rot3d._checks.squared_norm`."""
     with np.errstate(over="ignore"):  # an overflow to inf is detected by the callers
-        _mul(c[0], c[0], out=sq)
-        for k in range(1, c.shape[0]):
-            _mul(c[k], c[k], out=tmp)
-            _add(sq, tmp, out=sq)
+        _mul(c, c, out=tmp)
+    _add(tmp[0], tmp[1], out=sq)
+    for k in range(2, c.shape[0]):
+        _add(sq, tmp[k], out=sq)
     return sq
+
+
+def quaternion_norm_columns(block: np.ndarray, whole: np.ndarray, name: str,
+                            c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> None:
+    """The ``(m, 4)`` block as ``(4, m)`` columns in ``c`` and their norms in ``norm``
+    (``tmp`` is ``(4, m)`` scratch). Zero, subnormal, huge or non-finite rows are left
+    to the general code: the block is then normalised by ``as_quaternions`` (which
+    raises the simple path's error for bad rows) and its norms are 1."""
+    np.copyto(c, block.T)  # a (1, 4) block broadcasts
+    _sum_of_squares(c, norm, tmp)
+    if norm.min() >= _SAFE_MIN and norm.max() <= _SAFE_MAX:
+        np.sqrt(norm, out=norm)
+        return
+    try:
+        unit = _checks.as_quaternions(block, name)
+    except ValueError:
+        _fail(lambda: _checks.as_quaternions(whole, name))
+    np.copyto(c, unit.T)
+    norm.fill(1.0)
 
 
 def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,
@@ -89,21 +110,7 @@ def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,
     """The normalised quaternions of a ``(m, 4)`` block as ``(4, m)`` columns in ``c``,
     equal to ``as_quaternions(block).T`` (``sq`` is a scratch row, ``tmp`` (4, m)
     scratch)."""
-    np.copyto(c, block.T)
-    with np.errstate(over="ignore"):  # an overflow to inf is detected below
-        _mul(c, c, out=tmp)  # the four squares in one call, then summed left to right
-    _add(tmp[0], tmp[1], out=sq)
-    _add(sq, tmp[2], out=sq)
-    _add(sq, tmp[3], out=sq)
-    if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
-        # Zero, subnormal, huge or non-finite rows: the general code handles them.
-        try:
-            unit = _checks.as_quaternions(block, name)
-        except ValueError:
-            _fail(lambda: _checks.as_quaternions(whole, name))
-        np.copyto(c, unit.T)
-        return
-    np.sqrt(sq, out=sq)
+    quaternion_norm_columns(block, whole, name, c, sq, tmp)
     _div(c, sq, out=c)
 
 
@@ -111,6 +118,7 @@ def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,
 #: (``x * 1 + 0 + ...``), twice as fast as NumPy's transposing copy. Non-finite columns
 #: must take the copy: ``inf * 0`` would spread NaN to the other entries.
 _IDENTITY_3 = np.eye(3)
+_IDENTITY_4 = np.eye(4)
 
 
 def single_unit_quaternion(q: Any) -> tuple[float, float, float, float] | None:
@@ -142,21 +150,10 @@ def _single_canonical(w: float, x: float, y: float, z: float) -> tuple[float, ..
 def canonical_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
     def kernel(out: np.ndarray, qb: np.ndarray) -> None:
         m = qb.shape[0]
-        t = scratch(7, m)
-        c, sq, tmp, sign = t[0:4], t[4], t[5], t[6]
-        np.copyto(c, qb.T)
-        _sum_of_squares(c, sq, tmp)
-        if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
-            # Zero, subnormal, huge or non-finite rows: the general code handles them.
-            try:
-                unit = _checks.as_quaternions(qb, name)
-            except ValueError:
-                _fail(lambda: _checks.as_quaternions(whole, name))
-            np.copyto(c, unit.T)
-            sq.fill(1.0)
-        else:
-            np.sqrt(sq, out=sq)
-        _canonical_into(out, c, sq, sign)
+        t = scratch(10, m)
+        c, norm, sign, tmp = t[0:4], t[4], t[5], t[6:10]
+        quaternion_norm_columns(qb, whole, name, c, norm, tmp)
+        _canonical_into(out, c, norm, sign)
 
     return kernel
 
@@ -168,29 +165,38 @@ def single_canonical(q: Any) -> np.ndarray | None:
     return np.array(_single_canonical(*unit))
 
 
-#: ``R`` (flattened row by row) as a linear map of ``[1, xx, yy, zz, wx, wy, wz, xy, xz,
-#: yz]`` (products of a unit quaternion): ``R = I - 2 (|u|^2 I - u u^T) + 2 w [u]x``.
-#: The diagonal is ``1 - 2 (yy + zz)`` and not ``ww + xx - yy - zz``: near the identity
-#: its error is then relative to the small terms, and products of many small rotations
-#: do not drift (chapter 5 measures this).
-_MATRIX_OF_PRODUCTS = np.zeros((10, 9))
-for _entry, _terms in (
-    (0, ((0, 1), (2, -2), (3, -2))), (4, ((0, 1), (1, -2), (3, -2))),
-    (8, ((0, 1), (1, -2), (2, -2))),
-    (1, ((7, 2), (6, -2))), (2, ((8, 2), (5, 2))), (3, ((7, 2), (6, 2))),
-    (5, ((9, 2), (4, -2))), (6, ((8, 2), (5, -2))), (7, ((9, 2), (4, 2))),
-):
-    for _k, _c in _terms:
-        _MATRIX_OF_PRODUCTS[_k, _entry] = _c
+def _rotation_of_terms() -> np.ndarray:
+    """``R = I + a [v]x + b (v v^T - |v|^2 I)`` (flattened row by row) as the linear map
+    ``(10, 9)`` of ``[1, b xx, b yy, b zz, b xy, b xz, b yz, a x, a y, a z]``."""
+    terms = np.zeros((10, 9))
+    for entry, pairs in (
+        (0, ((0, 1), (2, -1), (3, -1))), (4, ((0, 1), (1, -1), (3, -1))),
+        (8, ((0, 1), (1, -1), (2, -1))),
+        (1, ((4, 1), (9, -1))), (2, ((5, 1), (8, 1))), (3, ((4, 1), (9, 1))),
+        (5, ((6, 1), (7, -1))), (6, ((5, 1), (8, -1))), (7, ((6, 1), (7, 1))),
+    ):
+        for k, coefficient in pairs:
+            terms[k, entry] = coefficient
+    return terms
+
+
+#: Rotation vectors: ``a = sin(theta) / theta``, ``b = (1 - cos(theta)) / theta^2``.
+_MATRIX_OF_ROTVEC_TERMS = _rotation_of_terms()
+#: A unit quaternion ``[w, u]`` is the same form with ``v = u``, ``a = 2 w``, ``b = 2``:
+#: the linear map of ``[1, xx, yy, zz, xy, xz, yz, wx, wy, wz]``. Its diagonal is
+#: ``1 - 2 (yy + zz)`` and not ``ww + xx - yy - zz``: near the identity its error is then
+#: relative to the small terms, and products of many small rotations do not drift
+#: (chapter 5 measures this).
+_MATRIX_OF_PRODUCTS = _MATRIX_OF_ROTVEC_TERMS * np.array([1.0] + [2.0] * 9)[:, None]
 
 
 def _quaternion_products(c: np.ndarray, p: np.ndarray) -> None:
-    """The ten products ``ww, xx, yy, zz, wx, wy, wz, xy, xz, yz`` of the ``(4, m)``
-    columns ``c`` into the rows of ``p`` (10, m), in four NumPy calls."""
+    """The products ``ww, xx, yy, zz, xy, xz, yz, wx, wy, wz`` of the ``(4, m)`` columns
+    ``c`` into the rows of ``p`` (10, m), in four NumPy calls."""
     _mul(c, c, out=p[0:4])
-    _mul(c[0], c[1:], out=p[4:7])
-    _mul(c[1], c[2:], out=p[7:9])
-    _mul(c[2], c[3], out=p[9])
+    _mul(c[1], c[2:], out=p[4:6])
+    _mul(c[2], c[3], out=p[6])
+    _mul(c[0], c[1:], out=p[7:10])
 
 
 def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
@@ -198,22 +204,7 @@ def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
         m = qb.shape[0]
         t = scratch(15, m)
         c, p, sq = t[0:4], t[4:14], t[14]
-        np.copyto(c, qb.T)
-        with np.errstate(over="ignore", invalid="ignore"):  # detected below
-            _mul(c, c, out=p[0:4])
-            _add(p[0], p[1], out=sq)
-            _add(sq, p[2], out=sq)
-            _add(sq, p[3], out=sq)
-        if sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX:
-            np.sqrt(sq, out=sq)
-            _div(c, sq, out=c)
-        else:
-            # Zero, subnormal, huge or non-finite rows: the general normalisation.
-            try:
-                unit = _checks.as_quaternions(qb, name)
-            except ValueError:
-                _fail(lambda: _checks.as_quaternions(whole, name))
-            np.copyto(c, unit.T)
+        unit_quaternion_columns(qb, whole, name, c, sq, p[0:4])
         _quaternion_products(c, p)
         p[0] = 1.0  # in place of ww, which the diagonal 1 - 2 (yy + zz) does not use
         # One small matrix product assembles all nine entries, written row by row
@@ -390,9 +381,7 @@ def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False
             _add(f, 1.0, out=f)
             _mul(c, f, out=c)
         u = c[1:4]
-        _mul(u, u, out=tmp[0:3])
-        _add(tmp[0], tmp[1], out=s)
-        _add(s, tmp[2], out=s)
+        _sum_of_squares(u, s, tmp[0:3])
         if s.min() < _SAFE_MIN:
             zero = s == 0
             if not (zero == ((u[0] == 0) & (u[1] == 0) & (u[2] == 0))).all():
@@ -438,11 +427,7 @@ def _norms_into(c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> bool:
     """Euclidean norms of the ``(4, m)`` columns ``c`` into ``norm``, summed left to
     right as :func:`rot3d._checks.squared_norm`; False if some norm needs the rescaled
     path of :func:`rot3d._checks.safe_norm` (an exact 0 does not)."""
-    with np.errstate(over="ignore"):
-        _mul(c, c, out=tmp)
-    _add(tmp[0], tmp[1], out=norm)
-    _add(norm, tmp[2], out=norm)
-    _add(norm, tmp[3], out=norm)
+    _sum_of_squares(c, norm, tmp)
     if not norm.max() <= _SAFE_MAX:
         return False
     if norm.min() < _SAFE_MIN:
@@ -630,8 +615,6 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     _add(out, 0.0, out=out)
 
 
-_IDENTITY_4 = np.eye(4)
-
 
 def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callable[..., None]:
     check = (lambda: _checks.as_rotation_matrices(whole, "R", atol=atol)) if validate else (
@@ -649,7 +632,7 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
         # larger: the row of the first largest diagonal entry, as argmax.
         best = tmp[0]
         np.copyto(best, K[0])
-        larger = [np.greater(K[0], best)]  # all False
+        larger: list[Any] = [None]  # row 0 is the choice to begin with
         for j in (1, 2, 3):
             larger.append(np.greater(K[j], best))
             np.maximum(best, K[j], out=best)
@@ -673,7 +656,7 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
                     _mul(K[entries[k]], weights[k], out=tmp[1])
                     _add(q[i], tmp[1], out=q[i])
         sq = tmp[1]
-        _sum_of_squares(q, sq, tmp[2])
+        _sum_of_squares(q, sq, weights)  # the weights are used up
         # A NaN or infinity anywhere in R reaches every row of K, so also this sum.
         if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
             if not finite(Rb):
@@ -725,20 +708,6 @@ def _rotvec_matrix_entries(x: Any, y: Any, z: Any, a: Any, b: Any) -> tuple[Any,
             bxz - ay, byz + ax, 1.0 - b * (x * x + y * y))
 
 
-#: ``R`` (flattened row by row) as a linear map of
-#: ``[1, b xx, b yy, b zz, b xy, b xz, b yz, a x, a y, a z]``:
-#: ``R = I + a [v]x + b (v v^T - |v|^2 I)``.
-_MATRIX_OF_ROTVEC_TERMS = np.zeros((10, 9))
-for _entry, _terms in (
-    (0, ((0, 1), (2, -1), (3, -1))), (4, ((0, 1), (1, -1), (3, -1))),
-    (8, ((0, 1), (1, -1), (2, -1))),
-    (1, ((4, 1), (9, -1))), (2, ((5, 1), (8, 1))), (3, ((4, 1), (9, 1))),
-    (5, ((6, 1), (7, -1))), (6, ((5, 1), (8, -1))), (7, ((6, 1), (7, 1))),
-):
-    for _k, _c in _terms:
-        _MATRIX_OF_ROTVEC_TERMS[_k, _entry] = _c
-
-
 def rotvec_coefficients(theta: np.ndarray, a: np.ndarray, b: np.ndarray,
                         t: np.ndarray) -> None:
     """``a = sin(theta) / theta`` and ``b = (1 - cos(theta)) / theta**2`` for positive
@@ -770,10 +739,7 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         w = scratch(17, m)
         c, p, theta, a, b, t = w[0:3], w[3:13], w[13], w[14], w[15], w[16]
         np.copyto(c, vb.T)
-        with np.errstate(over="ignore", invalid="ignore"):  # detected below
-            _mul(c, c, out=p[1:4])
-            _add(p[1], p[2], out=theta)
-            _add(theta, p[3], out=theta)
+        _sum_of_squares(c, theta, p[1:4])
         if not (theta.min() >= _SAFE_MIN and theta.max() <= _SAFE_MAX):
             if not finite(vb):
                 _fail(lambda: _checks.as_vectors(whole, "v"))

@@ -300,7 +300,11 @@ def matrix_to_rotvec(
 ) -> np.ndarray:
     """Rotation vectors ``angle * axis`` of rotation matrices, with ``|v|`` in ``[0, pi]``.
 
-    Uses :func:`rot3d.matrix_to_axis_angle` (so a half turn gets the canonical axis sign).
+    Batches go through the canonical quaternion (:func:`rot3d.matrix_to_quaternion`,
+    Markley's method, accurate at every angle) and ``2 atan2(|u|, w) u / |u|``; a single
+    matrix takes the algorithm of :func:`rot3d.matrix_to_axis_angle`. The two agree to
+    rounding, and at an angle of ``pi`` both give the axis the canonical sign (first
+    non-zero component positive).
 
     Parameters
     ----------
@@ -321,15 +325,10 @@ def matrix_to_rotvec(
         axis, angle = single
         return np.array([a * angle for a in axis])
     arr, tol = _prepare_matrices(R, atol)
-    # Through the canonical quaternion (Markley's method, accurate at every angle): two
-    # fast kernels instead of the axis-angle algorithm of _rotvec_from_matrix.
+    # Two fast kernels (matrix -> canonical quaternion -> rotation vector) in place of
+    # the axis-angle algorithm, which has no block kernel.
     q = map_rows(_kernels.from_matrix_kernel(arr, tol, bool(validate)), [arr], [(3, 3)], (4,))
     return map_rows(_kernels.to_rotvec_kernel(q, "q", unit_canonical=True), [q], [(4,)], (3,))
-
-
-def _rotvec_from_matrix(R: np.ndarray) -> np.ndarray:
-    axis, angle = _axis_angle_from_matrix(R)
-    return axis * angle[..., None]
 
 
 def hat(v: Any) -> np.ndarray:

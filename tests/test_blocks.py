@@ -21,25 +21,20 @@ def test_scratch_rows_are_aligned_and_do_not_overlap(k, m):
     np.testing.assert_array_equal(rows[:, -1], np.arange(k))
 
 
-def test_scratch_memory_is_reused_per_slot_and_large_requests_are_not_cached():
+def test_scratch_memory_is_reused_and_large_requests_are_not_cached():
     a = _blocks.scratch(4, 1000)
     b = _blocks.scratch(4, 1000)
     assert a.ctypes.data == b.ctypes.data
-    other = _blocks.scratch(4, 1000, slot=1)
-    assert not np.shares_memory(other, a)
     m = _blocks._CACHED_SCRATCH // 2  # two rows of it exceed the cached size
     assert not np.shares_memory(_blocks.scratch(2, m), _blocks.scratch(2, m))
 
 
-def test_scratch_full_rows_and_threads():
-    full = _blocks.scratch(3, 10, full=True)
-    assert full.shape[0] == 3 and full.shape[1] >= 10 and full.shape[1] % 8 == 0
-    assert np.shares_memory(full.reshape(-1), full[:, :10])
+def test_scratch_memory_is_one_buffer_per_thread():
     seen = []
     thread = threading.Thread(target=lambda: seen.append(_blocks.scratch(3, 10)))
     thread.start()
     thread.join()
-    assert not np.shares_memory(seen[0], _blocks.scratch(3, 10))  # one buffer per thread
+    assert not np.shares_memory(seen[0], _blocks.scratch(3, 10))
 
 
 def test_map_rows_broadcasts_and_blocks():

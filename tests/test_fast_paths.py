@@ -19,7 +19,7 @@ import pytest
 import rot3d
 from rot3d import _blocks, _kernels
 from rot3d._checks import as_quaternions, as_rotation_matrices
-from rot3d.axis_angle import _axis_angle_from_matrix, _rotvec_from_matrix, _rotvec_to_matrix
+from rot3d.axis_angle import _axis_angle_from_matrix, _rotvec_to_matrix
 from rot3d.euler import GimbalLockWarning
 from rot3d.quaternion import _canonical, _from_matrix, _multiply, _rotate, _to_matrix
 
@@ -34,6 +34,12 @@ def _quaternions(n: int, seed: int = 0) -> np.ndarray:
     q[::7, 0] = 0.0  # half turns: the canonical sign rule for w == 0
     q[::11, 1] = 0.0
     return q
+
+
+def _rotvec_from_matrix(R: np.ndarray) -> np.ndarray:
+    """The rotation vectors of the simple axis-angle algorithm (the reference)."""
+    axis, angle = _axis_angle_from_matrix(R)
+    return axis * angle[..., None]
 
 
 def _close(actual: np.ndarray, expected: np.ndarray) -> None:
