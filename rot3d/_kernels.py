@@ -55,12 +55,27 @@ def prepare(x: Any, name: str, core: tuple[int, ...]) -> np.ndarray:
     return arr
 
 
+#: ``np.vecdot`` (NumPy 2): one BLAS dot product per row of a 2-D array.
+_vecdot = getattr(np, "vecdot", None)
+
+
 def finite(a: np.ndarray) -> bool:
-    """True if every entry of the non-empty array ``a`` is finite: one pass (the sum is
-    NaN or infinite if any entry is); only if it is, ``min`` and ``max`` tell a real
-    NaN or infinity from an overflow of the sum of finite values. No temporary."""
+    """True if every entry of the non-empty float64 array ``a`` is finite.
+
+    One pass of BLAS dot products: the sum of the squares is NaN or infinite if any
+    entry is (the squares are not negative, so nothing cancels). Only if it is, ``min``
+    and ``max`` tell a real NaN or infinity from finite entries whose squares overflow
+    (above 1e154). No temporary; measured two to three times faster than
+    ``np.add.reduce``, which adds one element per cycle."""
     with np.errstate(over="ignore", invalid="ignore"):
-        if np.isfinite(np.add.reduce(a, axis=None)):
+        if a.flags.c_contiguous:
+            flat = a.reshape(-1)
+            total = np.dot(flat, flat)
+        elif _vecdot is not None and a.ndim == 2 and a.strides[1] == a.itemsize:
+            total = np.add.reduce(_vecdot(a, a))  # rows of scratch memory
+        else:
+            total = np.add.reduce(a, axis=None)
+        if np.isfinite(total):
             return True
     return bool(np.isfinite(a.min()) and np.isfinite(a.max()))
 
@@ -334,30 +349,26 @@ def single_rotate(q: Any, v: Any) -> np.ndarray | None:
     ])
 
 
-_KRON_MIN_ROWS = 1 << 18
-
-
 def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
-    """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, as BLAS products.
+    """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, returned as the transpose
+    of the ``(3, n)`` product ``R @ v.T`` (a Fortran-ordered array, as scipy's
+    ``Rotation.apply`` returns).
 
-    A product with an inner dimension of 3 runs far below the memory bandwidth in
-    OpenBLAS; from a few 10^5 vectors on, four vectors per row against the
-    block-diagonal ``kron(I4, R^T)`` are faster (measured: 2.9 against 3.4 ms for 10^6;
-    the extra products are by exact zeros). Below that the plain product wins."""
+    A BLAS product whose result has only 3 columns runs far below the memory bandwidth;
+    with the long axis last it runs at the speed of a copy (measured for 10^6 vectors:
+    1.7 ms, against 2.4 ms for ``v @ R.T`` and 1.8 ms for four vectors per row against
+    ``kron(I4, R^T)``).
+
+    A NaN or infinity in row ``k`` of ``v`` reaches column ``k`` of every row of the
+    product (``NaN * 0`` and ``inf * 0`` are NaN), so one row of it tells whether ``v``
+    is finite: a third of the pass over the result. That holds unless BLAS skips a
+    product by an exact zero of ``R``, so a first row of ``R`` with a zero entry falls
+    back to the whole result. Returns the result and whether its check found only
+    finite values (False also when finite input overflowed)."""
     with np.errstate(invalid="ignore"):  # inf * 0 or inf - inf: the caller rejects v
-        if v.shape[0] < _KRON_MIN_ROWS:
-            return np.matmul(v, np.ascontiguousarray(R.T))
-        out = np.empty(v.shape)
-        whole = v.shape[0] - v.shape[0] % 4
-        if whole:
-            block_diagonal = np.zeros((12, 12))
-            for k in range(0, 12, 3):
-                block_diagonal[k : k + 3, k : k + 3] = R.T
-            np.matmul(v[:whole].reshape(-1, 12), block_diagonal,
-                      out=out[:whole].reshape(-1, 12))
-        if whole < v.shape[0]:
-            np.matmul(v[whole:], R.T, out=out[whole:])
-    return out
+        product = np.matmul(R, v.T)
+    probe = product[0] if R[0].all() else product
+    return product.T, finite(probe)
 
 
 def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import BLOCK_ROWS, blockwise, map_rows
+from rot3d._blocks import blockwise, map_rows
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
     as_angles,
@@ -211,19 +211,21 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
     Returns
     -------
     numpy.ndarray, shape (..., 3)
+        For one quaternion and several vectors, computed as one BLAS product
+        ``R @ v.T`` and returned as its transpose: a Fortran-ordered array, as scipy's
+        ``Rotation.apply`` returns (``np.ascontiguousarray`` gives C order).
     """
     single = _kernels.single_rotate(q, v)
     if single is not None:
         return single
     quat = _kernels.prepare(q, "q", (4,))
     vec = _kernels.prepare(v, "v", (3,))
-    if quat.size == 4 and vec.size >= 3 * BLOCK_ROWS:
-        # One rotation of many vectors: its matrix once, then R @ v for every row.
+    if quat.size == 4 and vec.size > 3:
+        # One rotation of many vectors: its matrix once, then one BLAS product.
         R = quaternion_to_matrix(quat.reshape(4))
         shape = np.broadcast_shapes(quat.shape[:-1], vec.shape[:-1]) + (3,)
-        out = _kernels.rotate_by_matrix(vec.reshape(-1, 3), R)
-        # A NaN or infinity in v reaches its row of the product (inf * 0 is NaN).
-        if not _kernels.finite(out):
+        out, ok = _kernels.rotate_by_matrix(vec.reshape(-1, 3), R)
+        if not ok:
             as_vectors(vec, "v")  # raises the simple path's error (else: an overflow)
         return out.reshape(shape)
     return map_rows(_kernels.rotate_kernel(quat, vec), [quat, vec], [(4,), (3,)], (3,))

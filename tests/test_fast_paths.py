@@ -235,19 +235,48 @@ def test_one_rotation_of_many_vectors(n):
     np.testing.assert_array_equal(rot3d.quaternion_rotate(q[None, None], v)[0], got)
 
 
-def test_one_rotation_of_very_many_vectors_by_the_block_diagonal_product():
-    n = _kernels._KRON_MIN_ROWS + 3  # four vectors per BLAS row, and a remainder of 3
-    q = as_quaternions(_quaternions(1, 8))[0]
+@pytest.mark.parametrize("q", [_quaternions(1, 8)[0], np.array([1.0, 0.0, 0.0, 0.0]),
+                               np.array([0.5, 0.5, 0.5, 0.5])],
+                         ids=["random", "identity", "permutation"])
+@pytest.mark.parametrize("n", [7, 3 * B + 5])
+def test_one_rotation_of_many_vectors_rejects_any_bad_vector(q, n):
+    # The check reads one row of R @ v.T when the first row of R has no zero (random
+    # q), else the whole product (the identity and the cyclic permutation have zeros).
     v = np.random.default_rng(17).standard_normal((n, 3))
     got = rot3d.quaternion_rotate(q, v)
-    np.testing.assert_allclose(got, _rotate(q, v), rtol=0, atol=4e-15 * 5.0)
-    v[n - 2, 1] = np.inf  # in the remainder
-    with pytest.raises(ValueError, match="v contains NaN or infinite values"):
-        rot3d.quaternion_rotate(q, v)
-    v[n - 2, 1] = 0.0
-    v[7, 0] = np.nan  # in the block-diagonal part
-    with pytest.raises(ValueError, match="v contains NaN or infinite values"):
-        rot3d.quaternion_rotate(q, v)
+    np.testing.assert_allclose(got, _rotate(as_quaternions(q), v), rtol=0, atol=4e-15 * 5.0)
+    for k in range(3):
+        for bad in (np.nan, np.inf, -np.inf):
+            w = v.copy()
+            w[n - 2 - k, k] = bad
+            with pytest.raises(ValueError, match="v contains NaN or infinite values"):
+                rot3d.quaternion_rotate(q, w)
+    big = v.copy()
+    big[3] = [1e308, -1e308, 1e308]  # finite input, whose rotation may overflow: no error
+    with np.errstate(over="ignore", invalid="ignore"):
+        np.testing.assert_array_equal(rot3d.quaternion_rotate(q, big)[4:], got[4:])
+
+
+def test_finite_sees_every_bad_entry_in_every_layout():
+    rng = np.random.default_rng(3)
+    rows = _blocks.scratch(9, 1000)  # rows of scratch memory: not C-contiguous
+    rows[...] = rng.standard_normal((9, 1000))
+    arrays = [rng.standard_normal(1000), rng.standard_normal((1000, 4)), rows,
+              rng.standard_normal((1000, 4))[:, 1:],  # rows of contiguous columns
+              rng.standard_normal(2000)[::2]]  # strided
+    for a in arrays:
+        assert _kernels.finite(a)
+        for bad in (np.nan, np.inf, -np.inf):
+            b = a.copy() if a is not rows else a
+            saved = b.flat[577]
+            b.flat[577] = bad
+            assert not _kernels.finite(b)
+            b.flat[577] = saved
+        b = a.copy() if a is not rows else a
+        saved = b.flat[3]
+        b.flat[3] = 1e300  # finite, its square overflows: still finite
+        assert _kernels.finite(b)
+        b.flat[3] = saved
 
 
 # ------------------------------------------------------------- single rotations
