@@ -95,29 +95,34 @@ def _sum_of_squares(c: np.ndarray, sq: np.ndarray, tmp: np.ndarray) -> np.ndarra
     as :func:`rot3d._checks.squared_norm`."""
     with np.errstate(over="ignore"):  # an overflow to inf is detected by the callers
         _mul(c, c, out=tmp)
-    _add(tmp[0], tmp[1], out=sq)
-    for k in range(2, c.shape[0]):
-        _add(sq, tmp[k], out=sq)
+        _add(tmp[0], tmp[1], out=sq)
+        for k in range(2, c.shape[0]):
+            _add(sq, tmp[k], out=sq)
     return sq
 
 
 def quaternion_norm_columns(block: np.ndarray, whole: np.ndarray, name: str,
-                            c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> None:
-    """The ``(m, 4)`` block as ``(4, m)`` columns in ``c`` and their norms in ``norm``
-    (``tmp`` is ``(4, m)`` scratch). Zero, subnormal, huge or non-finite rows are left
-    to the general code: the block is then normalised by ``as_quaternions`` (which
-    raises the simple path's error for bad rows) and its norms are 1."""
+                            c: np.ndarray, norm: np.ndarray, tmp: np.ndarray,
+                            squared: bool = False) -> None:
+    """The ``(m, 4)`` block as ``(4, m)`` columns in ``c``, their norms in ``norm`` (or
+    their squared norms, if ``squared``) and the squares of ``c`` in the ``(4, m)``
+    scratch ``tmp``. Zero, subnormal, huge or non-finite rows are left to the general
+    code: the block is then normalised by ``as_quaternions`` (which raises the simple
+    path's error for bad rows) and its norms are 1."""
     np.copyto(c, block.T)  # a (1, 4) block broadcasts
     _sum_of_squares(c, norm, tmp)
-    if norm.min() >= _SAFE_MIN and norm.max() <= _SAFE_MAX:
-        np.sqrt(norm, out=norm)
+    if not (norm.min() >= _SAFE_MIN and norm.max() <= _SAFE_MAX):
+        try:
+            unit = _checks.as_quaternions(block, name)
+        except ValueError:
+            _fail(lambda: _checks.as_quaternions(whole, name))
+        np.copyto(c, unit.T)
+        _sum_of_squares(c, norm, tmp)
+        if not squared:
+            norm.fill(1.0)  # c is as as_quaternions gives it
         return
-    try:
-        unit = _checks.as_quaternions(block, name)
-    except ValueError:
-        _fail(lambda: _checks.as_quaternions(whole, name))
-    np.copyto(c, unit.T)
-    norm.fill(1.0)
+    if not squared:
+        np.sqrt(norm, out=norm)
 
 
 def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,
@@ -196,35 +201,32 @@ def _rotation_of_terms() -> np.ndarray:
 
 
 #: Rotation vectors: ``a = sin(theta) / theta``, ``b = (1 - cos(theta)) / theta^2``.
+#: A quaternion ``[w, u]`` (not necessarily a unit one) is the same form with ``v = u``,
+#: ``a = 2 w / |q|^2`` and ``b = 2 / |q|^2``. Its diagonal is then ``1 - b (yy + zz)``
+#: and not ``b (ww + xx - yy - zz) / 2``: near the identity its error is relative to the
+#: small terms, and products of many small rotations do not drift (chapter 5 measures
+#: this).
 _MATRIX_OF_ROTVEC_TERMS = _rotation_of_terms()
-#: A unit quaternion ``[w, u]`` is the same form with ``v = u``, ``a = 2 w``, ``b = 2``:
-#: the linear map of ``[1, xx, yy, zz, xy, xz, yz, wx, wy, wz]``. Its diagonal is
-#: ``1 - 2 (yy + zz)`` and not ``ww + xx - yy - zz``: near the identity its error is then
-#: relative to the small terms, and products of many small rotations do not drift
-#: (chapter 5 measures this).
-_MATRIX_OF_PRODUCTS = _MATRIX_OF_ROTVEC_TERMS * np.array([1.0] + [2.0] * 9)[:, None]
-
-
-def _quaternion_products(c: np.ndarray, p: np.ndarray) -> None:
-    """The products ``ww, xx, yy, zz, xy, xz, yz, wx, wy, wz`` of the ``(4, m)`` columns
-    ``c`` into the rows of ``p`` (10, m), in four NumPy calls."""
-    _mul(c, c, out=p[0:4])
-    _mul(c[1], c[2:], out=p[4:6])
-    _mul(c[2], c[3], out=p[6])
-    _mul(c[0], c[1:], out=p[7:10])
 
 
 def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
     def kernel(out: np.ndarray, qb: np.ndarray) -> None:
         m = qb.shape[0]
         t = scratch(15, m)
-        c, p, sq = t[0:4], t[4:14], t[14]
-        unit_quaternion_columns(qb, whole, name, c, sq, p[0:4])
-        _quaternion_products(c, p)
-        p[0] = 1.0  # in place of ww, which the diagonal 1 - 2 (yy + zz) does not use
+        c, p, s = t[0:4], t[4:14], t[14]
+        # The products of q as given, scaled by 2 / |q|^2: no square root and one
+        # division per row, where normalising q first takes four (a division costs
+        # several multiplications), and one rounding fewer.
+        quaternion_norm_columns(qb, whole, name, c, s, p[0:4], squared=True)
+        _div(2.0, s, out=s)  # p[1:4] holds xx, yy, zz; p[0] (ww) is not needed
+        _mul(c[1], c[2:], out=p[4:6])
+        _mul(c[2], c[3], out=p[6])
+        _mul(c[0], c[1:], out=p[7:10])
+        _mul(p[1:10], s, out=p[1:10])
+        p[0] = 1.0
         # One small matrix product assembles all nine entries, written row by row
         # straight into the output (NumPy arithmetic into its strided columns is slow).
-        np.matmul(p.T, _MATRIX_OF_PRODUCTS, out=out)
+        np.matmul(p.T, _MATRIX_OF_ROTVEC_TERMS, out=out)
 
     return kernel
 

@@ -142,6 +142,7 @@ def test_extreme_quaternions_in_a_large_batch_take_the_general_code():
     q[10] = [1e-300, 2e-300, 0.0, 0.0]  # squares underflow
     q[B + 3] = [5e-324, 0.0, 0.0, 0.0]  # subnormal
     q[B + 4] = [1e300, 1e300, 0.0, 0.0]  # squares overflow
+    q[B + 5] = [1e154, 1e154, 1e154, 1e154]  # squares finite, their sum overflows
     _close(rot3d.quaternion_to_matrix(q), _to_matrix(as_quaternions(q)))
     _close(rot3d.quaternion_canonical(q), _canonical(as_quaternions(q)))
 
