@@ -13,11 +13,13 @@ the ball of rotation vectors but the Haar volume element there is
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import math
+from math import prod
 from typing import Any
 
 import numpy as np
 
+from rot3d._blocks import map_rows, scratch
 from rot3d._checks import as_generator, as_size, check_dimension, safe_norm
 
 __all__ = [
@@ -95,26 +97,79 @@ def _canonical_sign(q: np.ndarray) -> np.ndarray:
     return quaternion_canonical(q)
 
 
-def _from_gaussian_quaternions(size: tuple[int, ...], rng: np.random.Generator,
-                               convert: Callable[[np.ndarray], np.ndarray]) -> np.ndarray:
-    """``convert`` (which normalises) applied to standard normal quaternions of batch
-    shape ``size``. Only if ``convert`` rejects a draw, which happens for a zero row
-    alone (an event of probability zero, but floating point is finite), are the draws
-    redrawn row by row, so a call costs one pass over the draws."""
-    x = rng.standard_normal(size + (4,))
-    try:
-        return convert(x)
-    except ValueError:
-        x, _ = _nonzero_gaussian_rows(x.shape, rng)
-        return convert(x)
+_HALF_PI = 0.5 * np.pi
+_QUARTER_PI = 0.25 * np.pi
+_IDENTITY_4 = np.eye(4)
+
+
+def _hopf_block(out: np.ndarray, ub: np.ndarray) -> None:
+    """Block kernel of :func:`_hopf_quaternions`: the ``(m, 3)`` draws ``ub`` (a view of
+    the ``(3, n)`` draws, so ``ub.T`` has contiguous rows) to the ``(m, 4)`` ``out``."""
+    m = out.shape[0]
+    rows = scratch(10, m)
+    q, f, t, t2 = rows[0:4], rows[4:6], rows[6:8], rows[8:10]
+    u1, u2, u3 = ub.T
+    # Row 0 of f, t and t2 is for the (w, z) circle, row 1 for the (x, y) circle.
+    np.sqrt(u1, out=f[0])
+    np.subtract(1.0, u1, out=f[1])  # exact: u1 is a multiple of 2**-53 in [0, 1)
+    np.sqrt(f[1], out=f[1])  # the radii
+    np.multiply(u3, _HALF_PI, out=t[0])
+    np.subtract(t[0], _QUARTER_PI, out=t[0])  # b / 2, b in [-pi/2, pi/2)
+    np.multiply(u2, np.pi, out=t[1])
+    np.subtract(t[1], _HALF_PI, out=t[1])  # a / 2, a in [-pi, pi)
+    np.tan(t, out=t)
+    # r (cos, sin) = f (1 - t^2, 2 t) with f = r / (1 + t^2), for both circles at once
+    np.multiply(t, t, out=t2)
+    np.add(t2, 1.0, out=q[0:2])
+    np.divide(f, q[0:2], out=f)
+    np.subtract(1.0, t2, out=t2)
+    np.add(t, t, out=t)
+    np.multiply(f, t2, out=q[0:2])  # w, x
+    np.multiply(f[1], t[1], out=q[2])  # y
+    np.multiply(f[0], t[0], out=q[3])  # z
+    np.matmul(q.T, _IDENTITY_4, out=out)  # exact for finite rows: see rot3d._kernels
+
+
+def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.ndarray:
+    """Uniform unit quaternions on the hemisphere ``w >= 0`` (Shoemake 1992).
+
+    With ``u1, u2, u3`` uniform on ``[0, 1)``,
+    ``q = (sqrt(u1) cos b, sqrt(1 - u1) cos a, sqrt(1 - u1) sin a, sqrt(u1) sin b)``
+    for ``a = 2 pi u2 - pi`` and ``b = pi u3 - pi / 2``: ``|z1|^2 = w^2 + z^2`` of a uniform
+    point of the 3-sphere is uniform on ``[0, 1]`` and its two phases are uniform and
+    independent (chapter 8 derives this). Restricting ``b`` to a half turn gives
+    ``w >= 0`` directly. Sines and cosines come from the tangent of the half angle,
+    because NumPy's ``tan`` is vectorised and its ``sin`` and ``cos`` are not; three
+    uniform draws also cost less than four Gaussian ones."""
+    n = prod(size)
+    u = rng.random((3, n))
+    if not size:  # one quaternion: the same operations on Python floats
+        u1, u2, u3 = u[:, 0].tolist()
+        ta, tb = np.tan([u2 * np.pi - _HALF_PI, u3 * _HALF_PI - _QUARTER_PI]).tolist()
+        out = []
+        for radius, tangent in ((math.sqrt(u1), tb), (math.sqrt(1.0 - u1), ta)):
+            sq = tangent * tangent
+            f = radius / (1.0 + sq)
+            out.append((f * (1.0 - sq), f * (tangent + tangent)))
+        (w, z), (x, y) = out
+        q = np.array([w, x, y, z])
+    else:
+        q = map_rows(_hopf_block, [u.T], [(3,)], (4,))
+    # w is exactly 0 only if u1 or the cosine is (probability about 2**-53 per draw):
+    # then the first non-zero of x, y, z decides the sign, as quaternion_canonical.
+    at_zero = q[..., 0] == 0
+    if np.any(at_zero):
+        q[at_zero] = _canonical_sign(q[at_zero])
+    return q.reshape(size + (4,))
 
 
 def random_quaternions(size: Any = None, rng: Any = None) -> np.ndarray:
     """Haar-uniform random rotations as unit quaternions.
 
-    A uniform point of the 3-sphere (normalised 4D Gaussian) is a Haar-random element of
-    SU(2), and its image in SO(3) is Haar-random too. The sign is then fixed to the
-    canonical ``w >= 0``, which does not change the rotation.
+    A uniform point of the 3-sphere is a Haar-random element of SU(2), and its image in
+    SO(3) is Haar-random too. The points are drawn by Shoemake's method (three uniform
+    draws each, in the Hopf coordinates of the sphere), directly on the hemisphere of the
+    canonical sign ``w >= 0``, which does not change the rotation.
 
     Parameters
     ----------
@@ -128,7 +183,7 @@ def random_quaternions(size: Any = None, rng: Any = None) -> np.ndarray:
     numpy.ndarray, shape size + (4,)
         Canonical unit quaternions ``[w, x, y, z]``.
     """
-    return _from_gaussian_quaternions(as_size(size), as_generator(rng), _canonical_sign)
+    return _hopf_quaternions(as_size(size), as_generator(rng))
 
 
 def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
@@ -142,8 +197,7 @@ def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
     """
     from rot3d.quaternion import quaternion_to_matrix
 
-    # R(q) = R(-q): the sign of the draws does not matter here.
-    return _from_gaussian_quaternions(as_size(size), as_generator(rng), quaternion_to_matrix)
+    return quaternion_to_matrix(_hopf_quaternions(as_size(size), as_generator(rng)))
 
 
 def random_rotations_nd(n: int, size: Any = None, rng: Any = None) -> np.ndarray:

@@ -13,6 +13,7 @@ from scipy import stats
 
 import rot3d
 from rot3d import (
+    _blocks,
     quaternion_to_matrix,
     random_quaternions,
     random_rotation_matrices,
@@ -139,6 +140,51 @@ def test_random_quaternions_are_haar():
     # power: a uniform angle on [0, pi] fails
     uniform_angles = np.random.default_rng(21).uniform(0, np.pi, N)
     assert pvalue(uniform_angles, haar_angle_cdf(np.pi)) < 1e-6
+
+
+def test_one_random_quaternion_is_the_batch_of_one():
+    # The single draw runs the operations of the block kernel on Python floats.
+    for seed in range(100):
+        np.testing.assert_array_equal(random_quaternions(rng=seed),
+                                      random_quaternions(size=1, rng=seed)[0])
+        # (batches of matrices are assembled by a BLAS product: equal to rounding)
+        np.testing.assert_allclose(random_rotation_matrices(rng=seed),
+                                   random_rotation_matrices(size=1, rng=seed)[0],
+                                   rtol=0, atol=2e-15)
+
+
+class _FixedFirstDraws(np.random.Generator):
+    """A generator whose first ``random`` call returns the given draws in its first
+    column (probability-zero events, but floating point is finite)."""
+
+    def __init__(self, first):
+        super().__init__(np.random.PCG64(0))
+        self.first = first
+
+    def random(self, *args, **kwargs):
+        out = super().random(*args, **kwargs)
+        if self.first is not None:
+            out[:, 0], self.first = self.first, None
+        return out
+
+
+@pytest.mark.parametrize("size", [None, 3, 2 * _blocks.BLOCK_ROWS + 1])
+@pytest.mark.parametrize(("draws", "expected"), [
+    # u1 = 0: the (w, z) circle has radius 0, and x = cos(-pi) = -1 must flip to +1
+    ((0.0, 0.0, 0.3), [0.0, 1.0, 0.0, 0.0]),
+    # u1 = 1 - 2**-53, u3 = 0: b = -pi/2, w = r cos(b) is tiny but positive, z ~ -1
+    ((1.0 - 2.0**-53, 0.5, 0.0), None),
+])
+def test_haar_quaternions_at_the_edges_of_the_draws(size, draws, expected):
+    q = random_quaternions(size=size, rng=_FixedFirstDraws(np.array(draws)))
+    first = q if size is None else q[0]
+    assert first[0] >= 0
+    np.testing.assert_allclose(np.linalg.norm(first), 1.0, rtol=0, atol=1e-15)
+    if expected is not None:
+        np.testing.assert_allclose(first, expected, rtol=0, atol=1e-15)
+        assert first[1] > 0  # the canonical sign: the first non-zero component positive
+    else:
+        assert first[3] < -0.999
 
 
 def test_haar_quaternions_are_invariant_under_rotation():
