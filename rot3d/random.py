@@ -141,24 +141,23 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
     ``w >= 0`` directly. Sines and cosines come from the tangent of the half angle,
     because NumPy's ``tan`` is vectorised and its ``sin`` and ``cos`` are not; three
     uniform draws also cost less than four Gaussian ones."""
-    n = prod(size)
-    u = rng.random((3, n))
     if not size:  # one quaternion: the same operations on Python floats
-        u1, u2, u3 = u[:, 0].tolist()
+        u1, u2, u3 = rng.random(3).tolist()  # the draws of rng.random((3, 1))
         ta, tb = np.tan([u2 * np.pi - _HALF_PI, u3 * _HALF_PI - _QUARTER_PI]).tolist()
-        out = []
+        pairs = []
         for radius, tangent in ((math.sqrt(u1), tb), (math.sqrt(1.0 - u1), ta)):
             sq = tangent * tangent
             f = radius / (1.0 + sq)
-            out.append((f * (1.0 - sq), f * (tangent + tangent)))
-        (w, z), (x, y) = out
-        q = np.array([w, x, y, z])
-    else:
-        q = map_rows(_hopf_block, [u.T], [(3,)], (4,))
+            pairs.append((f * (1.0 - sq), f * (tangent + tangent)))
+        (w, z), (x, y) = pairs
+        if w == 0:  # see below
+            return _canonical_sign(np.array([w, x, y, z]))
+        return np.array([w, x, y, z])
+    q = map_rows(_hopf_block, [rng.random((3, prod(size))).T], [(3,)], (4,))
     # w is exactly 0 only if u1 or the cosine is (probability about 2**-53 per draw):
     # then the first non-zero of x, y, z decides the sign, as quaternion_canonical.
     at_zero = q[..., 0] == 0
-    if np.any(at_zero):
+    if at_zero.any():
         q[at_zero] = _canonical_sign(q[at_zero])
     return q.reshape(size + (4,))
 

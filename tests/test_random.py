@@ -155,7 +155,8 @@ def test_one_random_quaternion_is_the_batch_of_one():
 
 class _FixedFirstDraws(np.random.Generator):
     """A generator whose first ``random`` call returns the given draws in its first
-    column (probability-zero events, but floating point is finite)."""
+    column, or as its draws for a single quaternion (probability-zero events, but
+    floating point is finite)."""
 
     def __init__(self, first):
         super().__init__(np.random.PCG64(0))
@@ -164,7 +165,10 @@ class _FixedFirstDraws(np.random.Generator):
     def random(self, *args, **kwargs):
         out = super().random(*args, **kwargs)
         if self.first is not None:
-            out[:, 0], self.first = self.first, None
+            if out.ndim == 1:  # the draws of one quaternion
+                out[:], self.first = self.first, None
+            else:
+                out[:, 0], self.first = self.first, None
         return out
 
 
