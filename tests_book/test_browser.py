@@ -11,7 +11,8 @@ typeset each page, JavaScript in the page reports what a reader would see:
 
 - every math element (``.math``: ``$...$``, ``$$...$$``, SymPy's ``text/latex``
   outputs) holds a MathJax ``mjx-container``, none is a MathJax error, and no raw TeX
-  delimiters are left in the prose;
+  delimiters or commands (such as a ``\\mathbf`` whose ``$`` Markdown split) are left in
+  the prose;
 - every image has loaded (``naturalWidth > 0``);
 - no request left 127.0.0.1 (MathJax comes from the book itself), none failed, and no
   script raised;
@@ -97,7 +98,8 @@ REPORT_JS = r"""
     mjxContainers: document.querySelectorAll('mjx-container').length,
     mjxErrors: [...document.querySelectorAll('mjx-merror')]
                    .map(el => el.getAttribute('data-mjx-error') || el.textContent),
-    rawTex: ['$$', '\\(', '\\)', '\\[', '\\]', '\\begin{'].filter(s => text.includes(s)),
+    rawTex: ['$$', '\\(', '\\)', '\\[', '\\]', '\\begin{'].filter(s => text.includes(s))
+              .concat(text.match(/\\[A-Za-z]{2,}/g) || []),  // TeX commands left in the prose
     images: [...document.images].map(img => ({
       src: img.currentSrc || img.src, ok: img.complete && img.naturalWidth > 0})),
     downloads: [...document.querySelectorAll('.dropdown-download-buttons a')]
@@ -225,7 +227,7 @@ def test_math_is_typeset_by_local_mathjax(
     report = reports[docname]
     assert report["untypeset"] == [], f"{docname}: math left as TeX source"
     assert report["mjxErrors"] == [], f"{docname}: MathJax errors"
-    assert report["rawTex"] == [], f"{docname}: raw TeX delimiters in the prose"
+    assert report["rawTex"] == [], f"{docname}: raw TeX in the prose: {report['rawTex']}"
     if report["mathElements"]:
         assert report["mathjaxVersion"], f"{docname}: MathJax did not load"
         assert report["mathjaxVersion"].startswith("3."), report["mathjaxVersion"]
