@@ -11,8 +11,9 @@ typeset each page, JavaScript in the page reports what a reader would see:
 
 - every math element (``.math``: ``$...$``, ``$$...$$``, SymPy's ``text/latex``
   outputs) holds a MathJax ``mjx-container``, none is a MathJax error, and no raw TeX
-  delimiters or commands (such as a ``\\mathbf`` whose ``$`` Markdown split) are left in
-  the prose;
+  delimiters or commands are left in the prose (a ``$`` or a ``\\mathbf`` there means
+  that Markdown split a formula, at a line that starts with ``+`` or at a ``|`` in a
+  table);
 - every image has loaded (``naturalWidth > 0``);
 - no request left 127.0.0.1 (MathJax comes from the book itself), none failed, and no
   script raised;
@@ -98,7 +99,7 @@ REPORT_JS = r"""
     mjxContainers: document.querySelectorAll('mjx-container').length,
     mjxErrors: [...document.querySelectorAll('mjx-merror')]
                    .map(el => el.getAttribute('data-mjx-error') || el.textContent),
-    rawTex: ['$$', '\\(', '\\)', '\\[', '\\]', '\\begin{'].filter(s => text.includes(s))
+    rawTex: ['$', '\\(', '\\)', '\\[', '\\]', '\\begin{'].filter(s => text.includes(s))
               .concat(text.match(/\\[A-Za-z]{2,}/g) || []),  // TeX commands left in the prose
     images: [...document.images].map(img => ({
       src: img.currentSrc || img.src, ok: img.complete && img.naturalWidth > 0})),
