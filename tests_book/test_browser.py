@@ -14,6 +14,7 @@ typeset each page, JavaScript in the page reports what a reader would see:
   delimiters or commands are left in the prose (a ``$`` or a ``\\mathbf`` there means
   that Markdown split a formula, at a line that starts with ``+`` or at a ``|`` in a
   table);
+- no display equation of the prose is wider than the text column of a 1280-pixel window;
 - every image has loaded (``naturalWidth > 0``);
 - no request left 127.0.0.1 (MathJax comes from the book itself), none failed, and no
   script raised;
@@ -101,6 +102,11 @@ REPORT_JS = r"""
                    .map(el => el.getAttribute('data-mjx-error') || el.textContent),
     rawTex: ['$', '\\(', '\\)', '\\[', '\\]', '\\begin{'].filter(s => text.includes(s))
               .concat(text.match(/\\[A-Za-z]{2,}/g) || []),  // TeX commands left in the prose
+    // display equations of the prose (not SymPy output, which may scroll) that are wider
+    // than the text column at this window size
+    wideMath: [...article.querySelectorAll('mjx-container[display="true"]')]
+                  .filter(el => !el.closest('.cell_output') && el.scrollWidth > el.clientWidth + 1)
+                  .map(el => el.textContent.slice(0, 80)),
     images: [...document.images].map(img => ({
       src: img.currentSrc || img.src, ok: img.complete && img.naturalWidth > 0})),
     downloads: [...document.querySelectorAll('.dropdown-download-buttons a')]
@@ -219,6 +225,13 @@ def test_page_is_offline_and_complete(reports: dict[str, Any], base_url: str, do
     assert report["console_errors"] == [], f"{docname}: console errors"
     broken = [image["src"] for image in report["images"] if not image["ok"]]
     assert broken == [], f"{docname}: images that did not load"
+
+
+@pytest.mark.parametrize("docname", PAGES)
+def test_prose_equations_fit_the_text_column(reports: dict[str, Any], docname: str) -> None:
+    # At 1280 px a display equation wider than the column gets a scroll bar, and its
+    # equation number can cover its end: such equations are split into lines.
+    assert reports[docname]["wideMath"] == [], f"{docname}: equations wider than the column"
 
 
 @pytest.mark.parametrize("docname", PAGES)
