@@ -103,12 +103,13 @@ _IDENTITY_4 = np.eye(4)
 
 
 def _hopf_block(out: np.ndarray, ub: np.ndarray) -> None:
-    """Block kernel of :func:`_hopf_quaternions`: the ``(m, 3)`` draws ``ub`` (a view of
-    the ``(3, n)`` draws, so ``ub.T`` has contiguous rows) to the ``(m, 4)`` ``out``."""
+    """Block kernel of :func:`_hopf_quaternions`: the ``(m, 3)`` draws ``ub`` to the
+    ``(m, 4)`` ``out``."""
     m = out.shape[0]
-    rows = scratch(10, m)
-    q, f, t, t2 = rows[0:4], rows[4:6], rows[6:8], rows[8:10]
-    u1, u2, u3 = ub.T
+    rows = scratch(13, m)
+    q, f, t, t2, u = rows[0:4], rows[4:6], rows[6:8], rows[8:10], rows[10:13]
+    np.copyto(u, ub.T)
+    u1, u2, u3 = u
     # Row 0 of f, t and t2 is for the (w, z) circle, row 1 for the (x, y) circle.
     np.sqrt(u1, out=f[0])
     np.subtract(1.0, u1, out=f[1])  # exact: u1 is a multiple of 2**-53 in [0, 1)
@@ -142,7 +143,7 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
     because NumPy's ``tan`` is vectorised and its ``sin`` and ``cos`` are not; three
     uniform draws also cost less than four Gaussian ones."""
     if not size:  # one quaternion: the same operations on Python floats
-        u1, u2, u3 = rng.random(3).tolist()  # the draws of rng.random((3, 1))
+        u1, u2, u3 = rng.random(3).tolist()  # the draws of a batch of one
         ta, tb = np.tan([u2 * np.pi - _HALF_PI, u3 * _HALF_PI - _QUARTER_PI]).tolist()
         pairs = []
         for radius, tangent in ((math.sqrt(u1), tb), (math.sqrt(1.0 - u1), ta)):
@@ -153,7 +154,9 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
         if w == 0:  # see below
             return _canonical_sign(np.array([w, x, y, z]))
         return np.array([w, x, y, z])
-    q = map_rows(_hopf_block, [rng.random((3, prod(size))).T], [(3,)], (4,))
+    # Three draws per row, so that the first k quaternions of a batch do not depend on
+    # its size (as for NumPy's own samplers).
+    q = map_rows(_hopf_block, [rng.random((prod(size), 3))], [(3,)], (4,))
     # w is exactly 0 only if u1 or the cosine is (probability about 2**-53 per draw):
     # then the first non-zero of x, y, z decides the sign, as quaternion_canonical.
     at_zero = q[..., 0] == 0

@@ -153,10 +153,15 @@ def test_one_random_quaternion_is_the_batch_of_one():
                                    rtol=0, atol=2e-15)
 
 
+def test_the_first_haar_quaternions_do_not_depend_on_the_batch_size():
+    large = random_quaternions(size=3 * _blocks.BLOCK_ROWS, rng=31)
+    for size in (1, 10, 1000):
+        np.testing.assert_array_equal(random_quaternions(size=size, rng=31), large[:size])
+
+
 class _FixedFirstDraws(np.random.Generator):
-    """A generator whose first ``random`` call returns the given draws in its first
-    column, or as its draws for a single quaternion (probability-zero events, but
-    floating point is finite)."""
+    """A generator whose first ``random`` call returns the given draws as the three draws
+    of the first quaternion (probability-zero events, but floating point is finite)."""
 
     def __init__(self, first):
         super().__init__(np.random.PCG64(0))
@@ -165,10 +170,7 @@ class _FixedFirstDraws(np.random.Generator):
     def random(self, *args, **kwargs):
         out = super().random(*args, **kwargs)
         if self.first is not None:
-            if out.ndim == 1:  # the draws of one quaternion
-                out[:], self.first = self.first, None
-            else:
-                out[:, 0], self.first = self.first, None
+            out.reshape(-1, 3)[0], self.first = self.first, None
         return out
 
 
