@@ -351,7 +351,7 @@ def single_rotate(q: Any, v: Any) -> np.ndarray | None:
     ])
 
 
-def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> np.ndarray:
+def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, bool]:
     """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, returned as the transpose
     of the ``(3, n)`` product ``R @ v.T`` (a Fortran-ordered array, as scipy's
     ``Rotation.apply`` returns).
