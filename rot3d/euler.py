@@ -372,7 +372,7 @@ def _euler_to_quaternion(angles: np.ndarray, seq: str, extrinsic: bool) -> np.nd
     return quaternion_canonical(q)
 
 
-def _wrap_to_pi(angle: np.ndarray) -> np.ndarray:
+def _wrap_to_pi(angle: Any) -> Any:
     """Shift angles in [-2 pi, 2 pi] into (-pi, pi] by one turn where needed.
 
     Only out-of-range values are touched, so tiny angles keep their relative accuracy.
@@ -440,9 +440,8 @@ def _single_euler_angles_and_locks(
         middle = lock_near_low if near_low else lock_near_high
     if not proper:
         third = sign * third
-    turn = 2.0 * np.pi
-    first = first - turn * (first > np.pi) + turn * (first <= -np.pi)
-    third = third - turn * (third > np.pi) + turn * (third <= -np.pi)
+    first = _wrap_to_pi(first)  # also for Python floats, with the same operations
+    third = _wrap_to_pi(third)
     ordered = [first, middle, third] if extrinsic else [third, middle, first]
     return np.array(ordered), np.array(locked)
 

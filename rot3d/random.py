@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from rot3d import _kernels
 from rot3d._blocks import map_rows, scratch
 from rot3d._checks import as_generator, as_size, check_dimension, safe_norm
 
@@ -99,7 +100,6 @@ def _canonical_sign(q: np.ndarray) -> np.ndarray:
 
 _HALF_PI = 0.5 * np.pi
 _QUARTER_PI = 0.25 * np.pi
-_IDENTITY_4 = np.eye(4)
 
 
 def _hopf_block(out: np.ndarray, ub: np.ndarray) -> None:
@@ -128,7 +128,7 @@ def _hopf_block(out: np.ndarray, ub: np.ndarray) -> None:
     np.multiply(f, t2, out=q[0:2])  # w, x
     np.multiply(f[1], t[1], out=q[2])  # y
     np.multiply(f[0], t[0], out=q[3])  # z
-    np.matmul(q.T, _IDENTITY_4, out=out)  # exact for finite rows: see rot3d._kernels
+    np.matmul(q.T, _kernels._IDENTITY_4, out=out)  # exact for finite rows
 
 
 def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.ndarray:
