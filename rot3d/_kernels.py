@@ -592,12 +592,13 @@ _MARKLEY = np.array([
 _MARKLEY_ROWS = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]])
 
 
-def markley_entries(Rb: np.ndarray, K: np.ndarray) -> None:
-    """The ten distinct entries of ``K`` for a ``(m, 9)`` block of matrices into the
-    ``(10, m)`` rows ``K``: one small matrix product, which reads the block in its own
-    layout (no transposed copy), then the 1s of the diagonal."""
+def markley_entries(entries: np.ndarray, K: np.ndarray) -> None:
+    """The ten distinct entries of ``K`` into the ``(10, m)`` rows ``K``, from the
+    ``(9, m)`` entries ``r00, r01, ..., r22`` of ``m`` matrices (rows of scratch memory,
+    or the transpose of a ``(m, 9)`` block, which the product reads in its own layout):
+    one small matrix product, then the 1s of the diagonal."""
     with np.errstate(over="ignore", invalid="ignore"):  # non-finite R: detected later
-        np.matmul(_MARKLEY, Rb.T, out=K)
+        np.matmul(_MARKLEY, entries, out=K)
     _add(K[0:4], 1.0, out=K[0:4])
 
 
@@ -640,7 +641,9 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
         if validate:
             np.copyto(c, Rb.T)
             _check_rotation_columns(c, atol, validate, check, tmp)
-        markley_entries(Rb, K)
+        # The product reads contiguous rows about twice as fast as the (m, 9) block: the
+        # copy made for the check pays off; without the check, it would not.
+        markley_entries(c if validate else Rb.T, K)
         # Row j of K replaces the choice so far where its diagonal entry is strictly
         # larger: the row of the first largest diagonal entry, as argmax.
         best = tmp[0]
