@@ -303,26 +303,29 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
         t = scratch(16, m)
         c, v, r, sq, a, b = t[0:4], t[4:7], t[7:10], t[10], t[11], t[12]
         tx, ty, tz = t[13], t[14], t[15]
-        unit_quaternion_columns(qb, q_whole, "q", c, sq, t[12:16])
+        # q as given and 2 / |q|^2, as quaternion._rotate (the block normalised first if
+        # it has zero, subnormal or huge rows)
+        quaternion_norm_columns(qb, q_whole, "q", c, sq, t[12:16], squared=True)
+        _div(2.0, sq, out=sq)
         np.copyto(v, vb.T)  # a (1, 3) block broadcasts
         w, x, y, z = c
         vx, vy, vz = v
-        # t = 2 u x v, then v' = v + w t + u x t, as quaternion._rotate
+        # t = u x v, then v' = v + 2 / |q|^2 (w t + u x t)
         for dst, (p, q, s, u) in zip((tx, ty, tz), ((y, vz, z, vy), (z, vx, x, vz),
                                                     (x, vy, y, vx)), strict=True):
             _mul(p, q, out=a)
             _mul(s, u, out=b)
             _sub(a, b, out=dst)
-            _mul(dst, 2.0, out=dst)
         for dst, vk, tk, (p, q, s, u) in zip(r, (vx, vy, vz), (tx, ty, tz),
                                              ((y, tz, z, ty), (z, tx, x, tz),
                                               (x, ty, y, tx)), strict=True):
-            _mul(w, tk, out=a)
-            _add(vk, a, out=dst)
+            _mul(w, tk, out=dst)
             _mul(p, q, out=a)
             _mul(s, u, out=b)
             _sub(a, b, out=a)
             _add(dst, a, out=dst)
+            _mul(dst, sq, out=dst)
+            _add(vk, dst, out=dst)
         # A NaN or infinity in v reaches its row of the result.
         if finite(r):
             np.matmul(r.T, _IDENTITY_3, out=out)  # exact; see _IDENTITY_3
@@ -335,19 +338,23 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
 
 
 def single_rotate(q: Any, v: Any) -> np.ndarray | None:
-    unit = single_unit_quaternion(q)
-    vec = _checks.single_floats(v, 3) if unit is not None else None
+    quat = _checks.single_floats(q, 4)
+    vec = _checks.single_floats(v, 3) if quat is not None else None
     if vec is None or not _checks.all_finite(vec):
         return None
-    w, x, y, z = unit
+    w, x, y, z = quat
+    sq = w * w + x * x + y * y + z * z
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # also False for NaN
+        return None
+    scale = 2.0 / sq
     vx, vy, vz = vec
-    tx = 2.0 * (y * vz - z * vy)
-    ty = 2.0 * (z * vx - x * vz)
-    tz = 2.0 * (x * vy - y * vx)
+    tx = y * vz - z * vy
+    ty = z * vx - x * vz
+    tz = x * vy - y * vx
     return np.array([
-        vx + w * tx + (y * tz - z * ty),
-        vy + w * ty + (z * tx - x * tz),
-        vz + w * tz + (x * ty - y * tx),
+        vx + (w * tx + (y * tz - z * ty)) * scale,
+        vy + (w * ty + (z * tx - x * tz)) * scale,
+        vz + (w * tz + (x * ty - y * tx)) * scale,
     ])
 
 

@@ -29,6 +29,7 @@ from rot3d._checks import (
     check_tolerance,
     check_trailing_shape,
     safe_norm,
+    squared_norm,
     unit_rows,
 )
 from rot3d.axis_angle import _canonical_axes, _sinc, _unit_axes
@@ -182,24 +183,31 @@ def quaternion_canonical(q: Any) -> np.ndarray:
 
 
 def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``q v q*`` for the normalised ``q``, from ``q`` as given (finite, of a norm whose
+    square neither underflows nor overflows; see as_quaternions)."""
     w, x, y, z = q[..., 0], q[..., 1], q[..., 2], q[..., 3]
     vx, vy, vz = v[..., 0], v[..., 1], v[..., 2]
-    # t = 2 u x v, then v' = v + w t + u x t (written out: np.cross is slow for small input)
-    tx = 2.0 * (y * vz - z * vy)
-    ty = 2.0 * (z * vx - x * vz)
-    tz = 2.0 * (x * vy - y * vx)
+    scale = 2.0 / squared_norm(q)
+    # t = u x v, then v' = v + 2 / |q|^2 (w t + u x t) (written out: np.cross is slow for
+    # small input)
+    tx = y * vz - z * vy
+    ty = z * vx - x * vz
+    tz = x * vy - y * vx
     out = np.empty(np.broadcast_shapes(q.shape[:-1], v.shape[:-1]) + (3,))
-    out[..., 0] = vx + w * tx + (y * tz - z * ty)
-    out[..., 1] = vy + w * ty + (z * tx - x * tz)
-    out[..., 2] = vz + w * tz + (x * ty - y * tx)
+    out[..., 0] = vx + (w * tx + (y * tz - z * ty)) * scale
+    out[..., 1] = vy + (w * ty + (z * tx - x * tz)) * scale
+    out[..., 2] = vz + (w * tz + (x * ty - y * tx)) * scale
     return out
 
 
 def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
     """Rotate vectors: ``q v q*`` for the normalised ``q``.
 
-    Evaluated as ``v + 2 w (u x v) + 2 u x (u x v)`` with ``q = [w, u]`` (two cross
-    products instead of two quaternion products).
+    Evaluated as ``v + 2 / |q|^2 (w t + u x t)`` with ``t = u x v`` and ``q = [w, u]``:
+    two cross products instead of two quaternion products, and the normalisation as
+    one factor (one division per row where normalising ``q`` takes four and a square
+    root, and fewer roundings). For a unit ``q`` it is ``v + 2 w (u x v) + 2 u x (u x
+    v)``.
 
     Parameters
     ----------

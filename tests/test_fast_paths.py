@@ -78,7 +78,7 @@ def test_quaternion_kernels_equal_the_simple_formulas(n):
     unit = as_quaternions(q)
     _close(rot3d.quaternion_to_matrix(q), _to_matrix(unit))
     _close_product(rot3d.quaternion_multiply(p, q), p, q)
-    np.testing.assert_array_equal(rot3d.quaternion_rotate(q, v), _rotate(unit, v))
+    np.testing.assert_array_equal(rot3d.quaternion_rotate(q, v), _rotate(q, v))
     _close(rot3d.quaternion_canonical(q), _canonical(unit))
     assert not np.signbit(rot3d.quaternion_canonical(q)[..., 0]).any()
 

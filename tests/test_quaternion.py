@@ -212,6 +212,36 @@ def test_rotate_normalises_and_matches_scipy(rng):
     np.testing.assert_allclose(quaternion_rotate([0, 0, 0, 1.0], [1.0, 0, 0]), [-1.0, 0, 0])
 
 
+def _rotate_in_extended_precision(q: np.ndarray, v: np.ndarray) -> np.ndarray:
+    q = q.astype(np.longdouble)
+    q = q / np.sqrt((q * q).sum(axis=-1, keepdims=True))
+    u, w = q[:, 1:], q[:, :1]
+    t = 2 * np.cross(u, v.astype(np.longdouble))
+    return v + w * t + np.cross(u, t)
+
+
+@pytest.mark.skipif(np.finfo(np.longdouble).eps > 1e-18, reason="needs 80-bit floats")
+@pytest.mark.parametrize("scale", [1.0, 1e-3, 1e4], ids=["unit", "small", "large"])
+@pytest.mark.parametrize("n", [1, 20000])
+def test_rotate_is_accurate_for_any_norm_of_q(n, scale):
+    # The normalisation is one factor 2 / |q|^2: error measured against an 80-bit
+    # reference, relative to |v|, for the single path (n = 1) and the kernel.
+    rng = np.random.default_rng(21)
+    errors = []
+    for _ in range(20 if n == 1 else 1):
+        q = rng.normal(size=(n, 4)) * scale
+        v = rng.normal(size=(n, 3))
+        got = np.reshape(quaternion_rotate(q[0] if n == 1 else q, v[0] if n == 1 else v),
+                         (n, 3))
+        exact = _rotate_in_extended_precision(q, v)
+        errors.append((np.abs(got - exact).max(axis=1) / np.linalg.norm(v, axis=1)
+                       ).astype(float))
+    errors = np.concatenate(errors)
+    assert errors.max() < 1.2e-15  # 5.4 units of 2^-52
+    if n > 1:
+        assert errors.mean() < 1.6e-16  # normalising q first: 1.75e-16
+
+
 def test_rotate_bad_input():
     with pytest.raises(ValueError, match=r"v must have shape \(\.\.\., 3\)"):
         quaternion_rotate(ONE, [1.0, 2.0])
