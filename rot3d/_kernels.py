@@ -626,14 +626,18 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     random rotations), and a product with the identity (exact) writes the rows of
     ``out``."""
     _div(1.0, norm, out=sign)
-    if (q[0] == 0).any():  # the full rule: the first non-zero component positive
+    zero_w = bool((q[0] == 0).any())
+    if zero_w:  # the full rule: the first non-zero component positive
         flip = canonical_flip(q[0], q[1], q[2], q[3])
         np.copysign(sign, np.subtract(0.5, flip), out=sign)
     else:
         np.copysign(sign, q[0], out=sign)  # w != 0: the sign of w
     _mul(q, sign, out=q)
     np.matmul(q.T, _IDENTITY_4, out=out)
-    _add(out, 0.0, out=out)
+    # With w > 0 in every row, each entry of the product is a sum with the term
+    # w * 0 = +0.0, so none is -0.0; only rows with w = 0 need the + 0.0.
+    if zero_w:
+        _add(out, 0.0, out=out)
 
 
 
