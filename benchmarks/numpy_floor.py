@@ -1,0 +1,200 @@
+"""How close can NumPy come? Two lower bounds, timed side by side with the peers.
+
+Not a test: nothing here asserts a time. From the top of a clone, with the peers of
+``benchmarks/requirements.txt`` installed::
+
+    python benchmarks/numpy_floor.py
+
+writes ``benchmarks/results/numpy_floor.md`` (and prints it).
+
+1. **The quaternion product.** Any NumPy program for the Hamilton product of N pairs
+   has to make its 16 real multiplications per pair in vectorised calls. The fewest
+   and cheapest such calls known here are the Cayley-Dickson form in complex
+   arithmetic: four complex products, two conjugations and two complex additions
+   (``rot3d._kernels.multiply_kernel``). The *floor* runs exactly these eight calls on
+   data already laid out as four contiguous, aligned complex arrays (a layout that no
+   caller has: the ``(N, 4)`` rows interleave them), in blocks that stay in cache,
+   with no finiteness check. It is compared with numpy-quaternion's product (its C
+   loop), objects built inside the call as in ``run.py``.
+2. **One rotation applied to N points.** SciPy's ``Rotation.apply`` returns the same
+   bits as ``R @ v.T`` transposed, one BLAS product. rot3d computes the same product
+   and then checks one row of it for NaN and infinity (validation is required by the
+   project). The floor is the product alone; the check is timed on its own too.
+
+Each round times every entry once, in turn; the table gives medians and the median of
+the per-round ratios.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+
+import rot3d  # noqa: E402
+from rot3d import _kernels  # noqa: E402
+from rot3d._blocks import BLOCK_ROWS  # noqa: E402
+
+RESULTS = Path(__file__).resolve().parent / "results"
+
+
+def _rounds(entries: dict[str, Callable[[], object]], rounds: int, number: int
+            ) -> dict[str, list[float]]:
+    """Seconds per call of every entry, ``rounds`` times, round-robin."""
+    times: dict[str, list[float]] = {name: [] for name in entries}
+    for fn in entries.values():  # warm-up
+        fn()
+    for _ in range(rounds):
+        for name, fn in entries.items():
+            start = time.perf_counter()
+            for _ in range(number):
+                fn()
+            times[name].append((time.perf_counter() - start) / number)
+    return times
+
+
+def _product_floor(n: int) -> Callable[[], None]:
+    """The eight complex calls of the Cayley-Dickson product on contiguous aligned
+    arrays, block by block (``BLOCK_ROWS`` pairs, as the kernel)."""
+    rng = np.random.default_rng(1)
+    m = min(n, BLOCK_ROWS)
+    stride = 2 * m + 8  # float64 entries per row: whole cache lines, rows 64-byte aligned
+    raw = np.empty(7 * stride + 8)
+    start = (-raw.ctypes.data % 64) // 8
+    rows = raw[start : start + 7 * stride].reshape(7, stride)[:, : 2 * m]
+    a0, a1, b0, b1, o0, o1, t = (r.view(np.complex128) for r in rows)
+    for r in (a0, a1, b0, b1):
+        r[:] = rng.standard_normal(m) + 1j * rng.standard_normal(m)
+    # the block lengths of n pairs: full blocks of m, then the rest
+    lengths = [m] * (n // m) + ([n % m] if n % m else [])
+
+    def run() -> None:
+        for k in lengths:
+            x0, x1, y0, y1, r0, r1, s = (a[:k] for a in (a0, a1, b0, b1, o0, o1, t))
+            np.multiply(x0, y0, out=r0)
+            np.conjugate(y1, out=s)
+            np.multiply(x1, s, out=s)
+            np.subtract(r0, s, out=r0)
+            np.multiply(x0, y1, out=r1)
+            np.conjugate(y0, out=s)
+            np.multiply(x1, s, out=s)
+            np.add(r1, s, out=r1)
+
+    return run
+
+
+def _fmt(seconds: float) -> str:
+    if seconds < 1e-3:
+        return f"{seconds * 1e6:.1f} us"
+    return f"{seconds * 1e3:.2f} ms"
+
+
+def _table(rows: list[tuple[str, ...]], header: tuple[str, ...]) -> str:
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    lines += ["| " + " | ".join(r) + " |" for r in rows]
+    return "\n".join(lines)
+
+
+def product_section(quaternion: object, sizes: list[int], rounds: int) -> str:
+    rows = []
+    for n in sizes:
+        rng = np.random.default_rng(0)
+        p = rot3d.random_quaternions(n, rng)
+        q = rot3d.random_quaternions(n, rng)
+        entries = {
+            "numpy-quaternion": lambda p=p, q=q, nq=quaternion: nq.as_float_array(
+                nq.from_float_array(p) * nq.from_float_array(q)),
+            "floor": _product_floor(n),
+            "rot3d": lambda p=p, q=q: rot3d.quaternion_multiply(p, q),
+        }
+        times = _rounds(entries, rounds, number=max(1, 200_000 // n))
+        peer = times["numpy-quaternion"]
+        ratio = {k: statistics.median(a / b for a, b in zip(v, peer, strict=True))
+                 for k, v in times.items()}
+        rows.append((f"{n:.0e}".replace("e+0", "e"), _fmt(statistics.median(peer)),
+                     _fmt(statistics.median(times["floor"])), f"{ratio['floor']:.2f}",
+                     _fmt(statistics.median(times["rot3d"])), f"{ratio['rot3d']:.2f}"))
+    return _table(rows, ("N", "numpy-quaternion", "NumPy floor", "floor / numpy-quaternion",
+                         "rot3d", "rot3d / numpy-quaternion"))
+
+
+def rotation_section(n: int, rounds: int) -> str:
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(0)
+    q = rot3d.random_quaternions(rng=rng)
+    v = rng.standard_normal((n, 3))
+    R = rot3d.quaternion_to_matrix(q)
+    q_xyzw = np.roll(q, -1)
+    row = np.matmul(R, v.T)[0].copy()
+    same = np.array_equal(Rotation.from_quat(q_xyzw).apply(v), rot3d.quaternion_rotate(q, v))
+    entries = {
+        "scipy apply": lambda: Rotation.from_quat(q_xyzw).apply(v),
+        "R @ v.T alone": lambda: np.matmul(R, v.T),
+        "the check alone (one row)": lambda: _kernels.finite(row),
+        "rot3d quaternion_rotate": lambda: rot3d.quaternion_rotate(q, v),
+    }
+    times = _rounds(entries, rounds, number=1)
+    base = times["scipy apply"]
+    rows = [(name, _fmt(statistics.median(t)),
+             f"{statistics.median(a / b for a, b in zip(t, base, strict=True)):.2f}")
+            for name, t in times.items()]
+    return (_table(rows, ("N = " + f"{n:.0e}".replace("e+0", "e"), "median", "/ scipy"))
+            + f"\n\nscipy and rot3d return the same bits: {same}.")
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--rounds", type=int, default=31)
+    parser.add_argument("--no-write", action="store_true")
+    args = parser.parse_args(argv)
+    try:
+        import quaternion
+    except ImportError:
+        print("numpy-quaternion is missing: pip install -r benchmarks/requirements.txt")
+        return 1
+    load = os.getloadavg()
+    parts = [
+        "# How close NumPy can come: two lower bounds",
+        "",
+        f"Measured {time.strftime('%Y-%m-%dT%H:%M:%S')} on "
+        f"{platform.processor() or platform.machine()} ({os.cpu_count()} cores), "
+        f"numpy {np.__version__}; load average before "
+        f"{load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f}. Command: "
+        "python benchmarks/numpy_floor.py. Medians of "
+        f"{args.rounds} rounds; ratios are medians of per-round ratios.",
+        "",
+        "The quaternion product. The NumPy floor is the eight vectorised complex calls"
+        " that the Hamilton product needs at least (four products, two conjugations, two"
+        " additions), on contiguous aligned complex arrays in cache-sized blocks, with no"
+        " layout change and no check. A floor above 1.5 means that a NumPy program made of"
+        " these calls cannot come within 1.5 times numpy-quaternion's C loop.",
+        "",
+        product_section(quaternion, [10_000, 1_000_000], args.rounds),
+        "",
+        "One rotation applied to N points. SciPy's apply is one BLAS product; rot3d"
+        " computes the same product and checks one row of it for NaN and infinity.",
+        "",
+        rotation_section(1_000_000, args.rounds),
+        "",
+    ]
+    text = "\n".join(parts)
+    print(text)
+    if not args.no_write:
+        RESULTS.mkdir(exist_ok=True)
+        (RESULTS / "numpy_floor.md").write_text(text, encoding="utf-8")
+        print(f"wrote {RESULTS / 'numpy_floor.md'}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
