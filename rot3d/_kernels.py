@@ -301,12 +301,12 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
     def kernel(out: np.ndarray, qb: np.ndarray, vb: np.ndarray) -> None:
         m = out.shape[0]
         t = scratch(16, m)
-        c, v, r, sq, a, b = t[0:4], t[4:7], t[7:10], t[10], t[11], t[12]
+        c, v, r, scale, a, b = t[0:4], t[4:7], t[7:10], t[10], t[11], t[12]
         tx, ty, tz = t[13], t[14], t[15]
         # q as given and 2 / |q|^2, as quaternion._rotate (the block normalised first if
         # it has zero, subnormal or huge rows)
-        quaternion_norm_columns(qb, q_whole, "q", c, sq, t[12:16], squared=True)
-        _div(2.0, sq, out=sq)
+        quaternion_norm_columns(qb, q_whole, "q", c, scale, t[12:16], squared=True)
+        _div(2.0, scale, out=scale)
         np.copyto(v, vb.T)  # a (1, 3) block broadcasts
         w, x, y, z = c
         vx, vy, vz = v
@@ -324,7 +324,7 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
             _mul(s, u, out=b)
             _sub(a, b, out=a)
             _add(dst, a, out=dst)
-            _mul(dst, sq, out=dst)
+            _mul(dst, scale, out=dst)
             _add(vk, dst, out=dst)
         # A NaN or infinity in v reaches its row of the result.
         if finite(r):

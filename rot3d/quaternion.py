@@ -206,8 +206,8 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
     Evaluated as ``v + 2 / |q|^2 (w t + u x t)`` with ``t = u x v`` and ``q = [w, u]``:
     two cross products instead of two quaternion products, and the normalisation as
     one factor (one division per row where normalising ``q`` takes four and a square
-    root, and fewer roundings). For a unit ``q`` it is ``v + 2 w (u x v) + 2 u x (u x
-    v)``.
+    root, and fewer roundings). For a unit ``q`` this is
+    ``v + 2 w (u x v) + 2 u x (u x v)``.
 
     Parameters
     ----------
