@@ -145,6 +145,13 @@ def test_extreme_quaternions_in_a_large_batch_take_the_general_code():
     q[B + 5] = [1e154, 1e154, 1e154, 1e154]  # squares finite, their sum overflows
     _close(rot3d.quaternion_to_matrix(q), _to_matrix(as_quaternions(q)))
     _close(rot3d.quaternion_canonical(q), _canonical(as_quaternions(q)))
+    # The rotation takes q as given; these rows are normalised first, in a batch and alone.
+    v = np.random.default_rng(30).standard_normal((2 * B + 5, 3))
+    expected = _rotate(as_quaternions(q), v)
+    np.testing.assert_allclose(rot3d.quaternion_rotate(q, v), expected, rtol=0, atol=1e-14)
+    for i in (10, B + 3, B + 4, B + 5):
+        np.testing.assert_allclose(rot3d.quaternion_rotate(q[i], v[i]), expected[i],
+                                   rtol=0, atol=1e-14)
 
 
 @pytest.mark.parametrize("extrinsic", [True, False])
