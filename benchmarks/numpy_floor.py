@@ -19,47 +19,34 @@ writes ``benchmarks/results/numpy_floor.md`` (and prints it).
 2. **One rotation applied to N points.** SciPy's ``Rotation.apply`` returns the same
    bits as ``R @ v.T`` transposed, one BLAS product. rot3d computes the same product
    and then checks one row of it for NaN and infinity (validation is required by the
-   project). The floor is the product alone; the check is timed on its own too.
+   project). The floor is the product alone; the check is also timed on its own, on a
+   row of a product computed beforehand.
 
-Each round times every entry once, in turn; the table gives medians and the median of
-the per-round ratios.
+Timing is ``run.py``'s: each round takes one sample (about 0.02 s of calls) of every
+entry in turn; the tables give medians and the median of the per-round ratios.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import platform
 import statistics
-import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
+# run.py re-executes the process without OpenBLAS overrides (as for the main
+# benchmark) and provides its round-robin timer and formatting.
+import run as bench
 
-import rot3d  # noqa: E402
-from rot3d import _kernels  # noqa: E402
-from rot3d._blocks import BLOCK_ROWS  # noqa: E402
+import rot3d
+from rot3d import _kernels
+from rot3d._blocks import BLOCK_ROWS, aligned_rows
 
 RESULTS = Path(__file__).resolve().parent / "results"
-
-
-def _rounds(entries: dict[str, Callable[[], object]], rounds: int, number: int
-            ) -> dict[str, list[float]]:
-    """Seconds per call of every entry, ``rounds`` times, round-robin."""
-    times: dict[str, list[float]] = {name: [] for name in entries}
-    for fn in entries.values():  # warm-up
-        fn()
-    for _ in range(rounds):
-        for name, fn in entries.items():
-            start = time.perf_counter()
-            for _ in range(number):
-                fn()
-            times[name].append((time.perf_counter() - start) / number)
-    return times
+TARGET = 0.02  # seconds per sample, as run.py's default
 
 
 def _product_floor(n: int) -> Callable[[], None]:
@@ -67,10 +54,7 @@ def _product_floor(n: int) -> Callable[[], None]:
     arrays, block by block (``BLOCK_ROWS`` pairs, as the kernel)."""
     rng = np.random.default_rng(1)
     m = min(n, BLOCK_ROWS)
-    stride = 2 * m + 8  # float64 entries per row: whole cache lines, rows 64-byte aligned
-    raw = np.empty(7 * stride + 8)
-    start = (-raw.ctypes.data % 64) // 8
-    rows = raw[start : start + 7 * stride].reshape(7, stride)[:, : 2 * m]
+    rows = aligned_rows(7, 2 * m)  # seven complex rows of m
     a0, a1, b0, b1, o0, o1, t = (r.view(np.complex128) for r in rows)
     for r in (a0, a1, b0, b1):
         r[:] = rng.standard_normal(m) + 1j * rng.standard_normal(m)
@@ -92,12 +76,6 @@ def _product_floor(n: int) -> Callable[[], None]:
     return run
 
 
-def _fmt(seconds: float) -> str:
-    if seconds < 1e-3:
-        return f"{seconds * 1e6:.1f} us"
-    return f"{seconds * 1e3:.2f} ms"
-
-
 def _table(rows: list[tuple[str, ...]], header: tuple[str, ...]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -116,13 +94,13 @@ def product_section(quaternion: object, sizes: list[int], rounds: int) -> str:
             "floor": _product_floor(n),
             "rot3d": lambda p=p, q=q: rot3d.quaternion_multiply(p, q),
         }
-        times = _rounds(entries, rounds, number=max(1, 200_000 // n))
+        times = bench.time_round_robin(entries, rounds, TARGET)
         peer = times["numpy-quaternion"]
-        ratio = {k: statistics.median(a / b for a, b in zip(v, peer, strict=True))
-                 for k, v in times.items()}
-        rows.append((f"{n:.0e}".replace("e+0", "e"), _fmt(statistics.median(peer)),
-                     _fmt(statistics.median(times["floor"])), f"{ratio['floor']:.2f}",
-                     _fmt(statistics.median(times["rot3d"])), f"{ratio['rot3d']:.2f}"))
+        ratio = {k: bench.paired_ratio(v, peer) for k, v in times.items()}
+        median = {k: statistics.median(v) for k, v in times.items()}
+        rows.append((bench._n_label(n), bench._fmt(median["numpy-quaternion"]),
+                     bench._fmt(median["floor"]), f"{ratio['floor']:.2f}",
+                     bench._fmt(median["rot3d"]), f"{ratio['rot3d']:.2f}"))
     return _table(rows, ("N", "numpy-quaternion", "NumPy floor", "floor / numpy-quaternion",
                          "rot3d", "rot3d / numpy-quaternion"))
 
@@ -141,14 +119,14 @@ def rotation_section(n: int, rounds: int) -> str:
         "scipy apply": lambda: Rotation.from_quat(q_xyzw).apply(v),
         "R @ v.T alone": lambda: np.matmul(R, v.T),
         "the check alone (one row)": lambda: _kernels.finite(row),
+        "R @ v.T, then the check": lambda: _kernels.rotate_by_matrix(v, R),
         "rot3d quaternion_rotate": lambda: rot3d.quaternion_rotate(q, v),
     }
-    times = _rounds(entries, rounds, number=1)
+    times = bench.time_round_robin(entries, rounds, TARGET)
     base = times["scipy apply"]
-    rows = [(name, _fmt(statistics.median(t)),
-             f"{statistics.median(a / b for a, b in zip(t, base, strict=True)):.2f}")
+    rows = [(name, bench._fmt(statistics.median(t)), f"{bench.paired_ratio(t, base):.2f}")
             for name, t in times.items()]
-    return (_table(rows, ("N = " + f"{n:.0e}".replace("e+0", "e"), "median", "/ scipy"))
+    return (_table(rows, ("N = " + bench._n_label(n), "median", "/ scipy"))
             + f"\n\nscipy and rot3d return the same bits: {same}.")
 
 
@@ -167,11 +145,12 @@ def main(argv: list[str] | None = None) -> int:
         "# How close NumPy can come: two lower bounds",
         "",
         f"Measured {time.strftime('%Y-%m-%dT%H:%M:%S')} on "
-        f"{platform.processor() or platform.machine()} ({os.cpu_count()} cores), "
+        f"{bench._cpu_name()} ({os.cpu_count()} cores), "
         f"numpy {np.__version__}; load average before "
         f"{load[0]:.2f}, {load[1]:.2f}, {load[2]:.2f}. Command: "
         "python benchmarks/numpy_floor.py. Medians of "
-        f"{args.rounds} rounds; ratios are medians of per-round ratios.",
+        f"{args.rounds} rounds of samples of about {TARGET} s; ratios are medians of"
+        " per-round ratios.",
         "",
         "The quaternion product. The NumPy floor is the eight vectorised complex calls"
         " that the Hamilton product needs at least (four products, two conjugations, two"

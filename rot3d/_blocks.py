@@ -95,18 +95,31 @@ def scratch(k: int, m: int) -> np.ndarray:
     thread), so a kernel must not hold its rows while it calls code that takes rows, and
     must copy its results out before returning.
     """
-    stride = -(-m // 8) * 8 + 8  # whole cache lines, plus one so rows do not alias
+    stride = _row_stride(m)
     need = k * stride + _ALIGN // 8
     if need > _CACHED_SCRATCH:
-        buf = np.empty(need)
-        offset = (-buf.ctypes.data % _ALIGN) // 8
-    else:
-        cached = getattr(_scratch, "buffer", None)
-        if cached is None or cached[0].size < need:
-            fresh = np.empty(max(need, _CACHED_SCRATCH // 4))
-            # reading the address costs microseconds: once per buffer
-            cached = _scratch.buffer = (fresh, (-fresh.ctypes.data % _ALIGN) // 8)
-        buf, offset = cached
+        return aligned_rows(k, m)
+    cached = getattr(_scratch, "buffer", None)
+    if cached is None or cached[0].size < need:
+        fresh = np.empty(max(need, _CACHED_SCRATCH // 4))
+        # reading the address costs microseconds: once per buffer
+        cached = _scratch.buffer = (fresh, (-fresh.ctypes.data % _ALIGN) // 8)
+    buf, offset = cached
+    return buf[offset : offset + k * stride].reshape(k, stride)[:, :m]
+
+
+def _row_stride(m: int) -> int:
+    """float64 entries between row starts: whole cache lines, plus one so that rows do
+    not alias in the cache."""
+    return -(-m // 8) * 8 + 8
+
+
+def aligned_rows(k: int, m: int) -> np.ndarray:
+    """``k`` fresh rows of ``m`` float64 entries, each starting on a 64-byte boundary, as
+    :func:`scratch` lays them out but not shared with anything."""
+    stride = _row_stride(m)
+    buf = np.empty(k * stride + _ALIGN // 8)
+    offset = (-buf.ctypes.data % _ALIGN) // 8
     return buf[offset : offset + k * stride].reshape(k, stride)[:, :m]
 
 

@@ -141,9 +141,9 @@ _IDENTITY_3 = np.eye(3)
 _IDENTITY_4 = np.eye(4)
 
 
-def single_unit_quaternion(q: Any) -> tuple[float, float, float, float] | None:
-    """The normalised ``q`` as Python floats when ``q`` is one quaternion in the range
-    where the plain formulas hold, else None (the array path then decides)."""
+def single_quaternion(q: Any) -> tuple[float, float, float, float, float] | None:
+    """``w, x, y, z`` and ``|q|^2`` as Python floats when ``q`` is one quaternion in the
+    range where the plain formulas hold, else None (the array path then decides)."""
     v = _checks.single_floats(q, 4)
     if v is None:
         return None
@@ -151,6 +151,15 @@ def single_unit_quaternion(q: Any) -> tuple[float, float, float, float] | None:
     sq = w * w + x * x + y * y + z * z
     if not _SAFE_MIN <= sq <= _SAFE_MAX:  # also False for NaN
         return None
+    return w, x, y, z, sq
+
+
+def single_unit_quaternion(q: Any) -> tuple[float, float, float, float] | None:
+    """The normalised ``q`` as Python floats (see :func:`single_quaternion`), or None."""
+    single = single_quaternion(q)
+    if single is None:
+        return None
+    w, x, y, z, sq = single
     n = math.sqrt(sq)
     return w / n, x / n, y / n, z / n
 
@@ -338,14 +347,11 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
 
 
 def single_rotate(q: Any, v: Any) -> np.ndarray | None:
-    quat = _checks.single_floats(q, 4)
+    quat = single_quaternion(q)
     vec = _checks.single_floats(v, 3) if quat is not None else None
     if vec is None or not _checks.all_finite(vec):
         return None
-    w, x, y, z = quat
-    sq = w * w + x * x + y * y + z * z
-    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # also False for NaN
-        return None
+    w, x, y, z, sq = quat
     scale = 2.0 / sq
     vx, vy, vz = vec
     tx = y * vz - z * vy
@@ -638,7 +644,6 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     # w * 0 = +0.0, so none is -0.0; only rows with w = 0 need the + 0.0.
     if zero_w:
         _add(out, 0.0, out=out)
-
 
 
 def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callable[..., None]:
