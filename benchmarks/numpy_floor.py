@@ -15,7 +15,13 @@ writes ``benchmarks/results/numpy_floor.md`` (and prints it).
    data already laid out as four contiguous, aligned complex arrays (a layout that no
    caller has: the ``(N, 4)`` rows interleave them), in blocks that stay in cache,
    with no finiteness check. It is compared with numpy-quaternion's product (its C
-   loop), objects built inside the call as in ``run.py``.
+   loop), objects built inside the call as in ``run.py``. At N = 10^4 the script also
+   times the formulations that take fewer NumPy calls, each with its operands built
+   beforehand (untimed): the batched product of 2 x 2 complex matrices, the batched
+   product of the 4 x 4 matrix of left multiplication with q (``np.matmul`` and
+   ``np.einsum``), ``np.einsum`` over the structure constants, and, as a bound from
+   below, one ``np.vecdot`` of the rows (a quarter of the multiplications). Every one
+   of them checks its result against rot3d's product.
 2. **One rotation applied to N points.** SciPy's ``Rotation.apply`` returns the same
    bits as ``R @ v.T`` transposed, one BLAS product. rot3d computes the same product
    and then checks one row of it for NaN and infinity (validation is required by the
@@ -76,6 +82,53 @@ def _product_floor(n: int) -> Callable[[], None]:
     return run
 
 
+def _quaternion_as_complex_matrix(x: np.ndarray) -> np.ndarray:
+    """``(N, 4)`` quaternions ``a + b j`` (``a = w + x i``, ``b = y + z i``) as the
+    ``(N, 2, 2)`` complex matrices ``[[a, b], [-conj(b), conj(a)]]``, whose product is
+    the Hamilton product."""
+    a = x[:, 0] + 1j * x[:, 1]
+    b = x[:, 2] + 1j * x[:, 3]
+    return np.stack([np.stack([a, b], -1), np.stack([-b.conj(), a.conj()], -1)], -2)
+
+
+def _fewer_call_formulations(p: np.ndarray, q: np.ndarray
+                             ) -> dict[str, Callable[[], object]]:
+    """The Hamilton product of the rows of ``p`` and ``q`` in one NumPy call each, with
+    the operands built beforehand. Each one is checked against rot3d's product."""
+    n = p.shape[0]
+    basis = np.eye(4)
+    # (p q)_i = sum_j L[i, j] q_j and (p q)_i = sum_jk p_j q_k S[j, k, i]
+    left = np.stack([rot3d.quaternion_multiply(p, np.broadcast_to(basis[j], (n, 4)))
+                     for j in range(4)], -1)
+    structure = np.array([[rot3d.quaternion_multiply(basis[j], basis[k]) for k in range(4)]
+                          for j in range(4)])
+    cp, cq = _quaternion_as_complex_matrix(p), _quaternion_as_complex_matrix(q)
+    q_columns = q[:, :, None]
+
+    def from_complex(c: np.ndarray) -> np.ndarray:
+        return np.stack([c[:, 0, 0].real, c[:, 0, 0].imag, c[:, 0, 1].real,
+                         c[:, 0, 1].imag], -1)
+
+    formulations: dict[str, tuple[Callable[[], object], Callable[[], np.ndarray]]] = {
+        "2 x 2 complex matrices, np.matmul": (
+            lambda: np.matmul(cp, cq), lambda: from_complex(np.matmul(cp, cq))),
+        "4 x 4 matrix L(p) times q, np.matmul": (
+            lambda: np.matmul(left, q_columns), lambda: np.matmul(left, q_columns)[:, :, 0]),
+        "4 x 4 matrix L(p) times q, np.einsum": (
+            lambda: np.einsum("nij,nj->ni", left, q), lambda: np.einsum("nij,nj->ni", left, q)),
+        "structure constants, np.einsum": (
+            lambda: np.einsum("nj,nk,jki->ni", p, q, structure),
+            lambda: np.einsum("nj,nk,jki->ni", p, q, structure)),
+    }
+    expected = rot3d.quaternion_multiply(p, q)
+    for name, (_, result) in formulations.items():
+        if not np.allclose(result(), expected, rtol=0, atol=1e-14):
+            raise RuntimeError(f"{name} does not compute the Hamilton product")
+    timed = {name: run for name, (run, _) in formulations.items()}
+    timed["np.vecdot of the rows (4 of the 16 products)"] = lambda: np.vecdot(p, q)
+    return timed
+
+
 def _table(rows: list[tuple[str, ...]], header: tuple[str, ...]) -> str:
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(r) + " |" for r in rows]
@@ -83,7 +136,7 @@ def _table(rows: list[tuple[str, ...]], header: tuple[str, ...]) -> str:
 
 
 def product_section(quaternion: object, sizes: list[int], rounds: int) -> str:
-    rows = []
+    rows, others = [], []
     for n in sizes:
         rng = np.random.default_rng(0)
         p = rot3d.random_quaternions(n, rng)
@@ -94,15 +147,28 @@ def product_section(quaternion: object, sizes: list[int], rounds: int) -> str:
             "floor": _product_floor(n),
             "rot3d": lambda p=p, q=q: rot3d.quaternion_multiply(p, q),
         }
-        times = bench.time_round_robin(entries, rounds, TARGET)
+        fewer = _fewer_call_formulations(p, q) if n == 10_000 else {}
+        times = bench.time_round_robin({**entries, **fewer}, rounds, TARGET)
         peer = times["numpy-quaternion"]
         ratio = {k: bench.paired_ratio(v, peer) for k, v in times.items()}
         median = {k: statistics.median(v) for k, v in times.items()}
         rows.append((bench._n_label(n), bench._fmt(median["numpy-quaternion"]),
                      bench._fmt(median["floor"]), f"{ratio['floor']:.2f}",
                      bench._fmt(median["rot3d"]), f"{ratio['rot3d']:.2f}"))
-    return _table(rows, ("N", "numpy-quaternion", "NumPy floor", "floor / numpy-quaternion",
+        others += [(bench._n_label(n), name, bench._fmt(median[name]), f"{ratio[name]:.2f}",
+                    f"{bench.paired_ratio(times[name], times['floor']):.2f}")
+                   for name in fewer]
+    text = _table(rows, ("N", "numpy-quaternion", "NumPy floor", "floor / numpy-quaternion",
                          "rot3d", "rot3d / numpy-quaternion"))
+    if others:
+        text += (
+            "\n\nFormulations with fewer NumPy calls, in the same rounds, each with its"
+            " operands built beforehand (not timed) and its result checked against"
+            " rot3d's. Each call loops over tiny matrices or rows; a ratio to the floor"
+            " above 1 means that it is slower than the eight calls.\n\n"
+            + _table(others, ("N", "one call", "median", "/ numpy-quaternion",
+                              "/ NumPy floor")))
+    return text
 
 
 def rotation_section(n: int, rounds: int) -> str:
