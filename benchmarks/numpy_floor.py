@@ -17,11 +17,11 @@ writes ``benchmarks/results/numpy_floor.md`` (and prints it).
    with no finiteness check. It is compared with numpy-quaternion's product (its C
    loop), objects built inside the call as in ``run.py``. At N = 10^4 the script also
    times the formulations that take fewer NumPy calls, each with its operands built
-   beforehand (untimed): the batched product of 2 x 2 complex matrices, the batched
-   product of the 4 x 4 matrix of left multiplication with q (``np.matmul`` and
-   ``np.einsum``), ``np.einsum`` over the structure constants, and, as a bound from
-   below, one ``np.vecdot`` of the rows (a quarter of the multiplications). Every one
-   of them checks its result against rot3d's product.
+   beforehand (untimed): the batched product of the 2 x 2 complex SU(2) matrices
+   (``rot3d.quaternion_to_su2``), the 4 x 4 matrix of left multiplication by p applied
+   to q (``np.matmul`` and ``np.einsum``), ``np.einsum`` over the structure constants,
+   and one ``np.vecdot`` of the rows, which makes only a quarter of the
+   multiplications. Each result is checked against rot3d's product.
 2. **One rotation applied to N points.** SciPy's ``Rotation.apply`` returns the same
    bits as ``R @ v.T`` transposed, one BLAS product. rot3d computes the same product
    and then checks one row of it for NaN and infinity (validation is required by the
@@ -82,17 +82,8 @@ def _product_floor(n: int) -> Callable[[], None]:
     return run
 
 
-def _quaternion_as_complex_matrix(x: np.ndarray) -> np.ndarray:
-    """``(N, 4)`` quaternions ``a + b j`` (``a = w + x i``, ``b = y + z i``) as the
-    ``(N, 2, 2)`` complex matrices ``[[a, b], [-conj(b), conj(a)]]``, whose product is
-    the Hamilton product."""
-    a = x[:, 0] + 1j * x[:, 1]
-    b = x[:, 2] + 1j * x[:, 3]
-    return np.stack([np.stack([a, b], -1), np.stack([-b.conj(), a.conj()], -1)], -2)
-
-
 def _fewer_call_formulations(p: np.ndarray, q: np.ndarray
-                             ) -> dict[str, Callable[[], object]]:
+                             ) -> dict[str, Callable[[], np.ndarray]]:
     """The Hamilton product of the rows of ``p`` and ``q`` in one NumPy call each, with
     the operands built beforehand. Each one is checked against rot3d's product."""
     n = p.shape[0]
@@ -102,30 +93,27 @@ def _fewer_call_formulations(p: np.ndarray, q: np.ndarray
                      for j in range(4)], -1)
     structure = np.array([[rot3d.quaternion_multiply(basis[j], basis[k]) for k in range(4)]
                           for j in range(4)])
-    cp, cq = _quaternion_as_complex_matrix(p), _quaternion_as_complex_matrix(q)
+    # U(p q) = U(p) U(q) for rot3d's SU(2) matrices of the (unit) quaternions
+    cp, cq = rot3d.quaternion_to_su2(p), rot3d.quaternion_to_su2(q)
     q_columns = q[:, :, None]
-
-    def from_complex(c: np.ndarray) -> np.ndarray:
-        return np.stack([c[:, 0, 0].real, c[:, 0, 0].imag, c[:, 0, 1].real,
-                         c[:, 0, 1].imag], -1)
-
-    formulations: dict[str, tuple[Callable[[], object], Callable[[], np.ndarray]]] = {
-        "2 x 2 complex matrices, np.matmul": (
-            lambda: np.matmul(cp, cq), lambda: from_complex(np.matmul(cp, cq))),
-        "4 x 4 matrix L(p) times q, np.matmul": (
-            lambda: np.matmul(left, q_columns), lambda: np.matmul(left, q_columns)[:, :, 0]),
-        "4 x 4 matrix L(p) times q, np.einsum": (
-            lambda: np.einsum("nij,nj->ni", left, q), lambda: np.einsum("nij,nj->ni", left, q)),
+    # name: (the timed call, its result as (N, 4) quaternions)
+    formulations: dict[str, tuple[Callable[[], np.ndarray], Callable[..., np.ndarray]]] = {
+        "2 x 2 complex matrices, np.matmul": (lambda: np.matmul(cp, cq),
+                                              rot3d.su2_to_quaternion),
+        "4 x 4 matrix L(p) times q, np.matmul": (lambda: np.matmul(left, q_columns),
+                                                 lambda result: result[:, :, 0]),
+        "4 x 4 matrix L(p) times q, np.einsum": (lambda: np.einsum("nij,nj->ni", left, q),
+                                                 np.asarray),
         "structure constants, np.einsum": (
-            lambda: np.einsum("nj,nk,jki->ni", p, q, structure),
-            lambda: np.einsum("nj,nk,jki->ni", p, q, structure)),
+            lambda: np.einsum("nj,nk,jki->ni", p, q, structure), np.asarray),
     }
     expected = rot3d.quaternion_multiply(p, q)
-    for name, (_, result) in formulations.items():
-        if not np.allclose(result(), expected, rtol=0, atol=1e-14):
+    for name, (run, as_quaternions) in formulations.items():
+        if not np.allclose(as_quaternions(run()), expected, rtol=0, atol=1e-14):
             raise RuntimeError(f"{name} does not compute the Hamilton product")
     timed = {name: run for name, (run, _) in formulations.items()}
-    timed["np.vecdot of the rows (4 of the 16 products)"] = lambda: np.vecdot(p, q)
+    if hasattr(np, "vecdot"):  # NumPy 2
+        timed["np.vecdot of the rows (4 of the 16 products)"] = lambda: np.vecdot(p, q)
     return timed
 
 
