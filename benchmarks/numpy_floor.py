@@ -11,7 +11,7 @@ writes ``benchmarks/results/numpy_floor.md`` (and prints it).
    has to make its 16 real multiplications per pair in vectorised calls. The fewest
    and cheapest such calls known here are the Cayley-Dickson form in complex
    arithmetic: four complex products, two conjugations and two complex additions
-   (``rot3d._kernels.multiply_kernel``). The *floor* runs exactly these eight calls on
+   (``rot3d.quaternion.multiply_kernel``). The *floor* runs exactly these eight calls on
    data already laid out as four contiguous, aligned complex arrays (a layout that no
    caller has: the ``(N, 4)`` rows interleave them), in blocks that stay in cache,
    with no finiteness check. It is compared with numpy-quaternion's product (its C
@@ -50,6 +50,7 @@ import run as bench
 import rot3d
 from rot3d import _kernels
 from rot3d._blocks import BLOCK_ROWS, aligned_rows
+from rot3d.quaternion import rotate_by_matrix
 
 RESULTS = Path(__file__).resolve().parent / "results"
 TARGET = 0.02  # seconds per sample, as run.py's default
@@ -173,7 +174,7 @@ def rotation_section(n: int, rounds: int) -> str:
         "scipy apply": lambda: Rotation.from_quat(q_xyzw).apply(v),
         "R @ v.T alone": lambda: np.matmul(R, v.T),
         "the check alone (one row)": lambda: _kernels.finite(row),
-        "R @ v.T, then the check": lambda: _kernels.rotate_by_matrix(v, R),
+        "R @ v.T, then the check": lambda: rotate_by_matrix(v, R),
         "rot3d quaternion_rotate": lambda: rot3d.quaternion_rotate(q, v),
     }
     times = bench.time_round_robin(entries, rounds, TARGET)

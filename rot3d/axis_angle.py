@@ -13,12 +13,14 @@ Conventions of the inverse maps (angles are returned in ``[0, pi]``):
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
-from rot3d import _kernels
-from rot3d._blocks import blockwise, map_rows
+from rot3d import _checks, _kernels
+from rot3d._blocks import blockwise, map_rows, scratch
 from rot3d._checks import (
     ANTISYMMETRY_ATOL,
     ORTHOGONALITY_ATOL,
@@ -29,7 +31,6 @@ from rot3d._checks import (
     as_real_array,
     as_rotation_matrices,
     as_vectors,
-    broadcast_batch,
     check_flag,
     check_tolerance,
     check_trailing_shape,
@@ -38,7 +39,25 @@ from rot3d._checks import (
     unit_rows,
 )
 from rot3d._dtypes import keeps_float32
-from rot3d.matrix import rotation_matrix_x
+from rot3d._kernels import (
+    _SAFE_MAX,
+    _SAFE_MIN,
+    _add,
+    _div,
+    _fail,
+    _mul,
+    _sum_of_squares,
+    finite,
+)
+from rot3d._numerics import (
+    _TAYLOR_MAX,
+    _canonical_axes,
+    _one_minus_cos_over_square,
+    _sinc,
+    _unit_axes,
+)
+from rot3d.matrix import rotation_matrix_x, single_rotation
+from rot3d.quaternion import _MATRIX_OF_ROTVEC_TERMS, from_matrix_kernel, to_rotvec_kernel
 
 __all__ = [
     "axis_angle_to_matrix",
@@ -51,70 +70,9 @@ __all__ = [
     "axis_angle_to_matrix_by_basis",
 ]
 
-# Below this argument the Taylor polynomials are exact to float64 precision
-# (the first neglected term of sin(x)/x is x**6/5040 < 1e-28).
-_TAYLOR_MAX = 1e-4
-
 #: Above this angle (2**500) squares of rotation vectors overflow: the extreme branch of
 #: :func:`rotvec_to_matrix` takes over (ordinary arguments never reach it).
 _HUGE = 2.0**500
-#: Above this argument (2**200) the series terms of :func:`_sinc` (x**4 / 120) overflow:
-#: ``sin(x) / x`` directly.
-_SINC_HUGE = 2.0**200
-
-
-def _sinc(x: np.ndarray) -> np.ndarray:
-    """``sin(x) / x`` (unnormalised sinc), accurate for every ``x`` including 0.
-
-    ``sin(x)`` is evaluated as ``2 t / (1 + t^2)`` with ``t = tan(x / 2)``: NumPy's
-    float64 ``tan`` is vectorised and its ``sin`` is not (a fifth of the time here). The
-    fraction is accurate to a few ulp for every ``x``: at a pole of ``t`` (``x`` an odd
-    multiple of pi) the double nearest ``x / 2`` keeps ``t`` finite (1.6e16 near pi), and
-    ``2 / t`` is then the sine of that double.
-    """
-    small = np.abs(x) < _TAYLOR_MAX
-    huge = np.abs(x) > _SINC_HUGE
-    if np.any(huge):  # x**4 / 120 (unused) and (1 + t^2) x overflow: sin(x) / x
-        ordinary = np.where(huge, 1.0, x)
-        return np.where(huge, np.sin(x) / np.where(huge, x, 1.0), _sinc(ordinary))
-    x2 = x * x
-    safe = np.where(small, 1.0, x)
-    t = np.tan(0.5 * safe)
-    return np.where(small, 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0), (t + t) / ((1.0 + t * t) * safe))
-
-
-def _one_minus_cos_over_square(x: np.ndarray) -> np.ndarray:
-    """``(1 - cos x) / x**2`` without cancellation: ``0.5 * sinc(x/2)**2``."""
-    s = _sinc(0.5 * x)
-    return 0.5 * s * s
-
-
-def _canonical_axes(u: np.ndarray) -> np.ndarray:
-    """Flip ``(..., 3)`` vectors so that their first non-zero component is positive."""
-    nonzero = u != 0
-    first = np.argmax(nonzero, axis=-1)[..., None]
-    lead = np.take_along_axis(u, first, axis=-1)
-    return np.where(lead < 0, -u, u)
-
-
-def _unit_axes(axis: Any, angle: Any) -> tuple[np.ndarray, np.ndarray]:
-    """Validate and normalise axes; a zero axis is allowed only with a zero angle (it then
-    stands for the identity and is replaced by ``[0, 0, 1]``)."""
-    theta = as_angles(angle, "angle")
-    unit, norm = unit_rows(as_vectors(axis, "axis"))
-    broadcast_batch([unit.shape[:-1], theta.shape], ["axis", "angle"])
-    zero = norm == 0
-    if np.any(zero):
-        zero, theta_b = np.broadcast_arrays(zero, theta)
-        if np.any(zero & (theta_b != 0)):
-            raise ValueError(
-                "axis contains a zero vector paired with a non-zero angle: a rotation axis "
-                "needs a direction"
-            )
-        unit = np.where(norm[..., None] == 0, np.array([0.0, 0.0, 1.0]), unit)
-    return unit, theta
-
-
 def _rotation_from_unit_axis(u: np.ndarray, theta: np.ndarray) -> np.ndarray:
     """Rodrigues' formula ``R = cos(t) I + sin(t) [u]x + (1 - cos t) u u^T``."""
     shape = np.broadcast_shapes(u.shape[:-1], theta.shape)
@@ -256,7 +214,7 @@ def _single_axis_angle(R: Any, atol: Any, validate: bool) -> tuple | None:
         tol = check_tolerance(atol, "atol")
     except (TypeError, ValueError):
         return None
-    return _kernels.single_axis_angle(R, tol, validate)
+    return single_axis_angle(R, tol, validate)
 
 
 def _axis_angle_from_matrix(R: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -311,11 +269,11 @@ def rotvec_to_matrix(v: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
-    single = _kernels.single_rotvec_to_matrix(v)
+    single = single_rotvec_to_matrix(v)
     if single is not None:
         return single
     arr = _kernels.prepare(v, "v", (3,))
-    return map_rows(_kernels.rotvec_to_matrix_kernel(arr), [arr], [(3,)], (3, 3))
+    return map_rows(rotvec_to_matrix_kernel(arr), [arr], [(3,)], (3, 3))
 
 
 def _rotvec_to_matrix(v: np.ndarray) -> np.ndarray:
@@ -386,8 +344,8 @@ def matrix_to_rotvec(
     arr, tol = _prepare_matrices(R, atol)
     # Two fast kernels (matrix -> canonical quaternion -> rotation vector) in place of
     # the axis-angle algorithm, which has no block kernel.
-    q = map_rows(_kernels.from_matrix_kernel(arr, tol, validate), [arr], [(3, 3)], (4,))
-    return map_rows(_kernels.to_rotvec_kernel(q, "q", unit_canonical=True), [q], [(4,)], (3,))
+    q = map_rows(from_matrix_kernel(arr, tol, validate), [arr], [(3, 3)], (4,))
+    return map_rows(to_rotvec_kernel(q, "q", unit_canonical=True), [q], [(4,)], (3,))
 
 
 @keeps_float32("v")
@@ -510,3 +468,136 @@ def axis_angle_to_matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
     v, w = _complement_of_unit(u)
     T = np.stack([u, v, w], axis=-1)
     return T @ rotation_matrix_x(theta) @ np.swapaxes(T, -1, -2)
+
+
+# ------------------------------------------------ fast paths (see rot3d._kernels)
+
+
+def _rotvec_matrix_entries(x: Any, y: Any, z: Any, a: Any, b: Any) -> tuple[Any, ...]:
+    """``I + a [v]x + b [v]x^2`` entry by entry (rot3d.axis_angle.rotvec_to_matrix);
+    works on Python floats and on arrays alike, with the same operations."""
+    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
+    ax, ay, az = a * x, a * y, a * z
+    return (1.0 - b * (y * y + z * z), bxy - az, bxz + ay,
+            bxy + az, 1.0 - b * (x * x + z * z), byz - ax,
+            bxz - ay, byz + ax, 1.0 - b * (x * x + y * y))
+
+
+def rotvec_coefficients(theta: np.ndarray, a: np.ndarray, b: np.ndarray,
+                        t: np.ndarray) -> None:
+    """``a = sin(theta) / theta`` and ``b = (1 - cos(theta)) / theta**2`` for positive
+    normal ``theta``, into ``a`` and ``b`` (``t`` is scratch).
+
+    Both come from ``t = tan(theta / 2)``: ``sin(theta) = 2 t / (1 + t^2)`` and
+    ``1 - cos(theta) = t sin(theta)``. NumPy evaluates ``tan`` with SIMD code where
+    ``sin`` and ``cos`` of float64 are scalar (one ``tan`` costs a fifth of a ``sin``
+    here), and both fractions stay accurate to a few ulp at every angle: no cancellation
+    near 0, and near a half turn ``t`` is large but finite (``tan`` of the double
+    nearest ``pi / 2`` is 1.6e16), with ``2 t / (1 + t^2)`` correct to the last bits.
+    """
+    _mul(theta, 0.5, out=t)
+    np.tan(t, out=t)
+    _mul(t, t, out=b)
+    _add(b, 1.0, out=b)
+    _mul(b, theta, out=b)
+    _add(t, t, out=a)
+    _div(a, b, out=a)  # sin(theta) / theta
+    _mul(a, t, out=b)
+    _div(b, theta, out=b)  # t sin(theta) / theta**2
+
+
+def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
+    def kernel(out: np.ndarray, vb: np.ndarray) -> None:
+        m = vb.shape[0]
+        w = scratch(17, m)
+        c, p, theta, a, b, t = w[0:3], w[3:13], w[13], w[14], w[15], w[16]
+        np.copyto(c, vb.T)
+        _sum_of_squares(c, theta, p[1:4])
+        if not (theta.min() >= _SAFE_MIN and theta.max() <= _SAFE_MAX):
+            if not finite(vb):
+                _fail(lambda: _checks.as_vectors(whole, "v"))
+            np.copyto(out, _rotvec_to_matrix(vb).reshape(m, 9))  # zero or extreme rows
+            return
+        np.sqrt(theta, out=theta)
+        rotvec_coefficients(theta, a, b, t)
+        bc = p[7:10]  # b x, b y, b z for a moment
+        _mul(c, b, out=bc)
+        _mul(c, bc, out=p[1:4])
+        _mul(c[0], bc[1:], out=p[4:6])
+        _mul(c[1], bc[2], out=p[6])
+        _mul(c, a, out=p[7:10])
+        p[0] = 1.0
+        np.matmul(p.T, _MATRIX_OF_ROTVEC_TERMS, out=out)
+
+    return kernel
+
+
+def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:
+    vec = _checks.single_floats(v, 3)
+    if vec is None:
+        return None
+    x, y, z = vec
+    sq = x * x + y * y + z * z
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # zero, extreme or non-finite: the array path
+        return None
+    theta = math.sqrt(sq)
+    if theta < _TAYLOR_MAX:
+        return None
+    a = float(np.sin(theta)) / theta
+    h = 0.5 * theta
+    s = float(np.sin(h)) / h
+    b = 0.5 * s * s
+    return np.array(_rotvec_matrix_entries(x, y, z, a, b)).reshape(3, 3)
+
+
+def _unit3(v0: float, v1: float, v2: float) -> tuple[float, float, float, float] | None:
+    """``unit_rows`` of one 3-vector (unit vector and norm) in the plain range; a zero
+    vector gives zeros and norm 0; None where the general code is needed."""
+    sq = v0 * v0 + v1 * v1 + v2 * v2
+    if sq == 0.0 and v0 == 0.0 and v1 == 0.0 and v2 == 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:
+        return None
+    n = math.sqrt(sq)
+    return v0 / n, v1 / n, v2 / n, n
+
+
+def _single_canonical_axis(a: list[float]) -> list[float]:
+    for value in a:
+        if value != 0:
+            return [-x for x in a] if value < 0 else a
+    return a
+
+
+def single_axis_angle(R: Any, atol: float, validate: bool
+                      ) -> tuple[list[float], float] | None:
+    """rot3d.axis_angle._axis_angle_from_matrix for one matrix, on Python floats."""
+    r = single_rotation(R, atol, validate)
+    if r is None:
+        return None
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+    skew = (r21 - r12, r02 - r20, r10 - r01)
+    unit = _unit3(*skew)
+    if unit is None:
+        return None
+    axis, skew_norm = list(unit[:3]), unit[3]
+    cos_angle = 0.5 * (r00 + r11 + r22 - 1.0)
+    angle = float(np.arctan2(0.5 * skew_norm, cos_angle))
+    if skew_norm == 0:
+        axis = [0.0, 0.0, 1.0]
+    if cos_angle < 0:
+        sym = [[0.5 * (r[3 * i + j] + r[3 * j + i]) for j in range(3)] for i in range(3)]
+        diagonal = [sym[0][0], sym[1][1], sym[2][2]]
+        k = max(range(3), key=lambda i: (diagonal[i], -i))  # the first largest
+        col = [sym[0][k], sym[1][k], sym[2][k]]
+        col[k] = col[k] - cos_angle
+        unit = _unit3(*col)
+        if unit is None:
+            return None
+        col = list(unit[:3])
+        if col[0] * skew[0] + col[1] * skew[1] + col[2] * skew[2] < 0:
+            col = [-c for c in col]
+        axis = col
+    if angle == math.pi:
+        axis = _single_canonical_axis(axis)
+    return axis, angle

@@ -46,7 +46,12 @@ from rot3d._checks import (
 )
 from rot3d._dtypes import keeps_float32
 from rot3d.matrix import rotation_matrix_x, rotation_matrix_y, rotation_matrix_z
-from rot3d.quaternion import matrix_to_quaternion, quaternion_canonical, quaternion_multiply
+from rot3d.quaternion import (
+    matrix_to_quaternion,
+    quaternion_canonical,
+    quaternion_multiply,
+    single_unit_quaternion,
+)
 
 __all__ = [
     "EULER_SEQUENCES",
@@ -626,7 +631,7 @@ def quaternion_to_euler(
     seq = _check_sequence(seq)
     extrinsic = _check_extrinsic(extrinsic)
     degrees = check_flag(degrees, "degrees")
-    single = _kernels.single_unit_quaternion(q)
+    single = single_unit_quaternion(q)
     if single is not None:
         unit = np.array(single)
         unit = -unit if _flips_to_canonical(single) else unit  # q and -q: same bits

@@ -26,7 +26,6 @@ from typing import Any
 
 import numpy as np
 
-from rot3d import _kernels
 from rot3d._blocks import blockwise
 from rot3d._checks import as_float_array, as_quaternions
 from rot3d.motion import (
@@ -38,6 +37,7 @@ from rot3d.motion import (
     so3_right_jacobian_inverse,
 )
 from rot3d.quaternion import (
+    multiply_into,
     quaternion_conjugate,
     quaternion_exp,
     quaternion_multiply,
@@ -259,7 +259,7 @@ class QuaternionInterpolator:
         # blocks of unit quaternions: the product kernel without its finiteness check
         # (one BLAS call per block, slow on a busy machine); both factors are finite
         out = np.empty_like(step)
-        _kernels.multiply_into(out, np.ascontiguousarray(keys[index]), step)
+        multiply_into(out, np.ascontiguousarray(keys[index]), step)
         return out
 
     def _spline_rotvec(self, index: np.ndarray, local: np.ndarray, order: int = 0

@@ -8,10 +8,12 @@ rule) in radians.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
+from rot3d import _checks
 from rot3d._blocks import blockwise
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
@@ -25,6 +27,14 @@ from rot3d._checks import (
     orthogonality_error,
 )
 from rot3d._dtypes import keeps_float32
+from rot3d._kernels import (
+    _add,
+    _fail,
+    _mul,
+    _sub,
+    finite,
+)
+from rot3d._numerics import _canonical_axes
 
 __all__ = [
     "rotation_matrix_x",
@@ -218,8 +228,6 @@ def matrix_to_axis_angle_eigen(R: Any, atol: float = ORTHOGONALITY_ATOL) -> tupl
     ValueError
         If ``R`` is not a stack of rotation matrices within ``atol``.
     """
-    from rot3d.axis_angle import _canonical_axes  # axis_angle imports this module
-
     mats = as_rotation_matrices(R, "R", atol=atol)
     batch = mats.shape[:-2]
     flat = mats.reshape(-1, 3, 3)
@@ -258,3 +266,71 @@ def _axis_angle_by_eig(m: np.ndarray) -> tuple[np.ndarray, float]:
     if angle == 0.0:
         return np.array([0.0, 0.0, 1.0]), 0.0
     return axis, angle
+
+
+# ------------------------------------------------ fast paths (see rot3d._kernels)
+
+
+def _check_rotation_columns(c: np.ndarray, atol: float, validate: bool,
+                            check: Callable[[], Any], tmp: np.ndarray) -> None:
+    """Per-block version of :func:`rot3d._checks.as_rotation_matrices` on the ``(9, m)``
+    columns ``r00, r01, ..., r22``: finiteness always; orthogonality within ``atol``
+    and ``det > 0`` when ``validate``. ``tmp`` is ``(3, m)`` scratch. On failure
+    ``check`` raises the simple path's error."""
+    if not finite(c):
+        _fail(check)
+    if not validate:
+        return
+    g, t, a = tmp
+    for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):
+        _mul(c[i], c[j], out=g)
+        _mul(c[3 + i], c[3 + j], out=t)
+        _add(g, t, out=g)
+        _mul(c[6 + i], c[6 + j], out=t)
+        _add(g, t, out=g)
+        if i == j:
+            _sub(g, 1.0, out=g)
+        if not np.abs(g, out=g).max() <= atol:
+            _fail(check)
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = c
+    # det = r00 (r11 r22 - r12 r21) - r01 (r10 r22 - r12 r20) + r02 (r10 r21 - r11 r20)
+    _mul(r11, r22, out=g)
+    _mul(r12, r21, out=t)
+    _sub(g, t, out=g)
+    _mul(r00, g, out=a)  # a: det so far
+    _mul(r10, r22, out=g)
+    _mul(r12, r20, out=t)
+    _sub(g, t, out=g)
+    _mul(r01, g, out=g)
+    _sub(a, g, out=a)
+    _mul(r10, r21, out=g)
+    _mul(r11, r20, out=t)
+    _sub(g, t, out=g)
+    _mul(r02, g, out=g)
+    _add(a, g, out=a)
+    if a.min() < 0:
+        _fail(check)
+
+
+def _single_rotation_ok(r: list[float], atol: float) -> bool:
+    """The scalar version of :func:`_check_rotation_columns` (validate=True)."""
+    for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):
+        g = r[i] * r[j] + r[3 + i] * r[3 + j] + r[6 + i] * r[6 + j]
+        if i == j:
+            g = g - 1.0
+        if not abs(g) <= atol:
+            return False
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = r
+    det = (r00 * (r11 * r22 - r12 * r21) - r01 * (r10 * r22 - r12 * r20)
+           + r02 * (r10 * r21 - r11 * r20))
+    return not det < 0
+
+
+def single_rotation(R: Any, atol: float, validate: bool) -> list[float] | None:
+    """The nine entries of one valid rotation matrix as Python floats, else None."""
+    r = _checks.single_matrix_floats(R)
+    if r is None or not _checks.all_finite(r):
+        return None
+    if validate and not _single_rotation_ok(r, atol):
+        return None
+    return r

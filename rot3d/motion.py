@@ -34,7 +34,6 @@ from typing import Any
 
 import numpy as np
 
-from rot3d import _kernels
 from rot3d._blocks import blockwise
 from rot3d._checks import (
     as_float_array,
@@ -43,8 +42,10 @@ from rot3d._checks import (
     broadcast_batch,
     unit_rows,
 )
-from rot3d.axis_angle import _one_minus_cos_over_square, _sinc, identity_plus_hat_terms
+from rot3d._numerics import _one_minus_cos_over_square, _sinc
+from rot3d.axis_angle import identity_plus_hat_terms
 from rot3d.quaternion import (
+    multiply_into,
     quaternion_conjugate,
     quaternion_exp,
     quaternion_multiply,
@@ -414,7 +415,7 @@ def _multiply_rows(out: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
     Hamilton product without its finiteness check (one BLAS call per product, which
     the scan's thousands of small products cannot afford: under load a threaded BLAS
     takes milliseconds per call)."""
-    _kernels.multiply_into(out, a, b)
+    multiply_into(out, a, b)
 
 
 def _prefix_products(seq: np.ndarray) -> np.ndarray:

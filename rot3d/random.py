@@ -29,6 +29,7 @@ from rot3d._checks import (
     reject_array_subclass,
     safe_norm,
 )
+from rot3d.quaternion import quaternion_canonical, quaternion_to_matrix
 
 __all__ = [
     "random_unit_vectors",
@@ -100,8 +101,6 @@ def random_unit_vectors(dim: int, size: Any = None, rng: Any = None) -> np.ndarr
 
 def _canonical_sign(q: np.ndarray) -> np.ndarray:
     """``w >= 0``; for ``w == 0`` the first non-zero of ``x, y, z`` positive."""
-    from rot3d.quaternion import quaternion_canonical
-
     return quaternion_canonical(q)
 
 
@@ -204,8 +203,6 @@ def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
     -------
     numpy.ndarray, shape size + (3, 3)
     """
-    from rot3d.quaternion import quaternion_to_matrix
-
     return quaternion_to_matrix(_hopf_quaternions(as_size(size), as_generator(rng)))
 
 

@@ -30,7 +30,7 @@ from rot3d import (
     rotvec_to_matrix,
     vee,
 )
-from rot3d.axis_angle import _one_minus_cos_over_square, _sinc
+from rot3d._numerics import _one_minus_cos_over_square, _sinc
 
 ROUND_TRIP_ATOL = 4e-15
 U = np.array([1.0, 2.0, 3.0]) / np.sqrt(14.0)
