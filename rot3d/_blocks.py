@@ -14,14 +14,17 @@ kernel once for each block and reshapes the result.
 
 from __future__ import annotations
 
+import functools
 import threading
 from collections.abc import Callable, Sequence
 from math import prod
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
 from rot3d._checks import broadcast_batch
+
+_F = TypeVar("_F", bound=Callable[..., Any])
 
 #: Rows per block: 8192 rows of a few float64 components and a dozen intermediates
 #: (64 KiB each) stay inside a 2 MiB L2 cache; smaller blocks pay more per-call overhead.
@@ -45,6 +48,8 @@ def _batch(inputs: Sequence[np.ndarray], cores: Sequence[tuple[int, ...]],
     """The broadcast batch shape of ``inputs``; a ValueError naming the arguments and
     their batch shapes if they do not broadcast."""
     shapes = [a.shape[: a.ndim - len(c)] for a, c in zip(inputs, cores, strict=True)]
+    if all(s == shapes[0] for s in shapes):  # the common case, without NumPy's 4 us
+        return shapes[0]
     if names is None:
         names = [f"input {i}" for i in range(len(shapes))]
     return broadcast_batch(shapes, names)
@@ -182,3 +187,52 @@ def blockwise(
     shaped = tuple(o.reshape(batch + tuple(core)) for o, core in zip(outs, out_cores,
                                                                     strict=True))
     return shaped[0] if len(shaped) == 1 else shaped
+
+
+def batch_of_one(*cores: tuple[int, ...]) -> Callable[[_F], _F]:
+    """Serve a batch of one rotation (float64 arrays whose batch axes all have length 1,
+    such as shape ``(1, 4)``) by the function's single-rotation code, and give the result
+    its batch axes back.
+
+    The first ``len(cores)`` positional arguments are the arrays, with trailing shapes
+    ``cores`` (``()`` for a scalar such as ``t``). The fast route is taken only when each
+    of them is a float64 ``numpy.ndarray`` that is unbatched or a batch of one (or, for a
+    scalar core, a Python float or int), and at least one is a batch of one; anything
+    else is passed through unchanged. A single rotation, a batch of one and a row of a
+    large batch give the same bits (tests/test_fast_paths.py), so only the time changes:
+    the block machinery costs tens of microseconds for one row.
+    """
+    sizes = [prod(core) for core in cores]
+
+    def decorate(func: _F) -> _F:
+        @functools.wraps(func)
+        def wrapper(*args: Any, **kwargs: Any) -> Any:
+            if len(args) < len(cores):
+                return func(*args, **kwargs)
+            depth = 0
+            rows = list(args)
+            for i, (core, size) in enumerate(zip(cores, sizes, strict=True)):
+                a = args[i]
+                if type(a) is not np.ndarray:
+                    if core == () and (type(a) is float or type(a) is int):
+                        continue
+                    return func(*args, **kwargs)
+                extra = a.ndim - len(core)
+                if a.dtype != np.float64 or extra < 0 or a.shape[extra:] != core:
+                    return func(*args, **kwargs)
+                if extra:
+                    if a.size != size:
+                        return func(*args, **kwargs)
+                    depth = max(depth, extra)
+                    rows[i] = a.reshape(core)
+            if not depth:
+                return func(*args, **kwargs)
+            result = func(*rows, **kwargs)
+            batch = (1,) * depth
+            if isinstance(result, tuple):
+                return tuple(np.reshape(part, batch + np.shape(part)) for part in result)
+            return np.reshape(result, batch + np.shape(result))
+
+        return wrapper  # type: ignore[return-value]
+
+    return decorate

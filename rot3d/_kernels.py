@@ -60,6 +60,12 @@ def prepare(x: Any, name: str, core: tuple[int, ...]) -> np.ndarray:
 #: ``np.vecdot`` (NumPy 2): one BLAS dot product per row of a 2-D array.
 _vecdot = getattr(np, "vecdot", None)
 
+#: OpenBLAS computes a dot product of more than 10,000 entries on several threads. On a
+#: busy machine each such call waits for a core (measured: a 10^6-entry check 50 times
+#: slower under load), so long dot products are cut into rows of this many entries,
+#: each one a single-threaded BLAS call of one ``np.vecdot``.
+DOT_PIECE = 8192
+
 
 def finite(a: np.ndarray) -> bool:
     """True if every entry of the non-empty float64 array ``a`` is finite.
@@ -71,8 +77,7 @@ def finite(a: np.ndarray) -> bool:
     ``np.add.reduce``, which adds one element per cycle."""
     with np.errstate(over="ignore", invalid="ignore"):
         if a.flags.c_contiguous:
-            flat = a.reshape(-1)
-            total = np.dot(flat, flat)
+            total = _sum_of_squares_flat(a.reshape(-1))
         elif _vecdot is not None and a.ndim == 2 and a.strides[1] == a.itemsize:
             total = np.add.reduce(_vecdot(a, a))  # rows of scratch memory
         else:
@@ -80,6 +85,17 @@ def finite(a: np.ndarray) -> bool:
         if np.isfinite(total):
             return True
     return bool(np.isfinite(a.min()) and np.isfinite(a.max()))
+
+
+def _sum_of_squares_flat(flat: np.ndarray) -> Any:
+    """``flat @ flat`` for a contiguous 1-D array, by single-threaded BLAS calls (see
+    :data:`DOT_PIECE`)."""
+    pieces = flat.size // DOT_PIECE
+    if pieces < 2 or _vecdot is None:
+        return np.dot(flat, flat)
+    head = flat[: pieces * DOT_PIECE].reshape(pieces, DOT_PIECE)
+    tail = flat[pieces * DOT_PIECE :]
+    return np.add.reduce(_vecdot(head, head)) + np.dot(tail, tail)
 
 
 def _fail(check: Callable[[], Any]) -> None:

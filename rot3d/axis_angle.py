@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks, _kernels
-from rot3d._blocks import blockwise, map_rows, scratch
+from rot3d._blocks import batch_of_one, blockwise, map_rows, scratch
 from rot3d._checks import (
     ANTISYMMETRY_ATOL,
     ORTHOGONALITY_ATOL,
@@ -153,6 +153,7 @@ def _prepare_matrices(R: Any, atol: Any) -> tuple[np.ndarray, float]:
 
 
 @keeps_float32("R")
+@batch_of_one((3, 3))
 def matrix_to_axis_angle(
     R: Any,
     atol: float = ORTHOGONALITY_ATOL,

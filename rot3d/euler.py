@@ -36,7 +36,7 @@ from typing import Any, ParamSpec, TypeVar
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import blockwise, columns, map_rows
+from rot3d._blocks import batch_of_one, blockwise, columns, map_rows
 from rot3d._checks import (
     angles_in_radians,
     as_float_array,
@@ -159,6 +159,7 @@ _ELEMENTARY_MATRIX = {"x": rotation_matrix_x, "y": rotation_matrix_y, "z": rotat
 
 @_requires_extrinsic
 @keeps_float32("angles")
+@batch_of_one((3,))
 def euler_to_matrix(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -341,6 +342,7 @@ def _euler_matrix_entries(seq: str, extrinsic: bool, cos_sin: list[tuple[Any, An
 
 @_requires_extrinsic
 @keeps_float32("angles")
+@batch_of_one((3,))
 def euler_to_quaternion(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -565,6 +567,7 @@ def _canonical_sign(unit: np.ndarray) -> np.ndarray:
 
 @_requires_extrinsic
 @keeps_float32("q")
+@batch_of_one((4,))
 def quaternion_to_euler(
     q: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -635,7 +638,7 @@ def quaternion_to_euler(
     if single is not None:
         unit = np.array(single)
         unit = -unit if _flips_to_canonical(single) else unit  # q and -q: same bits
-        angles = _quaternion_to_euler_unchecked(unit, seq, extrinsic, stacklevel=4)
+        angles = _quaternion_to_euler_unchecked(unit, seq, extrinsic, stacklevel=5)
         return np.rad2deg(angles) if degrees else angles
     arr = _kernels.prepare(q, "q", (4,))
 
@@ -645,7 +648,7 @@ def quaternion_to_euler(
         return _euler_angles_and_locks(unit, seq, extrinsic)
 
     angles, locked = blockwise(angles_and_locks, [arr], [(4,)], [(3,), ()])
-    _warn_gimbal_lock(locked != 0, seq, stacklevel=4)
+    _warn_gimbal_lock(locked != 0, seq, stacklevel=5)
     return np.rad2deg(angles) if degrees else angles
 
 

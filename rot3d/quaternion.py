@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks, _kernels
-from rot3d._blocks import blockwise, map_rows, scratch
+from rot3d._blocks import batch_of_one, blockwise, map_rows, scratch
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
     angles_in_radians,
@@ -203,6 +203,7 @@ def _canonical(q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
+@batch_of_one((4,))
 def quaternion_canonical(q: Any) -> np.ndarray:
     """The canonical one of ``+-q``: normalised, ``w >= 0``, and for ``w == 0`` the first
     non-zero of ``x, y, z`` positive. ``q`` and ``-q`` are the same rotation.
@@ -245,6 +246,7 @@ def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("v")
+@batch_of_one((4,), (3,))
 def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
     """Rotate vectors: ``q v q*`` for the normalised ``q``.
 
@@ -348,6 +350,7 @@ def _to_matrix(q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
+@batch_of_one((4,))
 def quaternion_to_matrix(q: Any) -> np.ndarray:
     """Rotation matrices of quaternions (normalised first): ``R @ v == q v q*``.
 
@@ -667,6 +670,7 @@ def quaternion_to_exp_form(q: Any) -> tuple:
 
 
 @keeps_float32("p", "q")
+@batch_of_one((4,), (4,), ())
 def slerp(p: Any, q: Any, t: Any) -> np.ndarray:
     """Spherical linear interpolation along the shorter arc from ``p`` (``t = 0``) to
     ``q`` (``t = 1``).
@@ -1173,6 +1177,10 @@ def single_rotate(q: Any, v: Any) -> np.ndarray | None:
     ])
 
 
+#: Vectors per BLAS call of :func:`rotate_by_matrix` (9 multiply-adds each).
+_ROTATE_PIECE = 16384
+
+
 def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, bool]:
     """``v @ R.T`` for many ``(n, 3)`` vectors and one matrix, returned as the transpose
     of the ``(3, n)`` product ``R @ v.T`` (a Fortran-ordered array, as scipy's
@@ -1189,8 +1197,17 @@ def rotate_by_matrix(v: np.ndarray, R: np.ndarray) -> tuple[np.ndarray, bool]:
     product by an exact zero of ``R``, so a first row of ``R`` with a zero entry falls
     back to the whole result. Returns the result and whether its check found only
     finite values (False also when finite input overflowed)."""
+    n = v.shape[0]
+    product = np.empty((3, n))
     with np.errstate(invalid="ignore"):  # inf * 0 or inf - inf: the caller rejects v
-        product = np.matmul(R, v.T)
+        # In pieces that OpenBLAS multiplies on one thread (below 2^18 multiply-adds):
+        # a multi-threaded product waits for a free core on a busy machine.
+        # Pieces of equal length (a multiple of 8), so that no piece is a short tail.
+        pieces = -(-n // _ROTATE_PIECE)
+        size = -(-n // (8 * pieces)) * 8
+        for start in range(0, n, size):
+            stop = min(start + size, n)
+            np.matmul(R, v[start:stop].T, out=product[:, start:stop])
     probe = product[0] if R[0].all() else product
     return product.T, finite(probe)
 

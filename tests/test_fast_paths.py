@@ -448,3 +448,62 @@ def test_non_contiguous_integer_and_read_only_inputs():
     rot3d.quaternion_to_matrix(q)
     rot3d.quaternion_canonical(q)
     np.testing.assert_array_equal(q, before)
+
+
+# ---------------------------------------------- a batch of one takes the single path
+
+_RNG = np.random.default_rng(42)
+_N = 3 * B + 5
+_Q, _P = _RNG.standard_normal((_N, 4)), _RNG.standard_normal((_N, 4))
+_V, _T = _RNG.standard_normal((_N, 3)), _RNG.uniform(0, 1, _N)
+_ANGLES = _RNG.uniform(-3, 3, (_N, 3))
+_R = rot3d.quaternion_to_matrix(_Q)
+#: The functions that serve a batch of one by their single-rotation code
+#: (rot3d._blocks.batch_of_one), with batched arguments.
+BATCH_OF_ONE = {
+    "quaternion_canonical": (rot3d.quaternion_canonical, (_Q,)),
+    "quaternion_rotate": (rot3d.quaternion_rotate, (_Q, _V)),
+    "quaternion_to_matrix": (rot3d.quaternion_to_matrix, (_Q,)),
+    "slerp": (rot3d.slerp, (_P, _Q, _T)),
+    "matrix_to_axis_angle": (lambda R: rot3d.matrix_to_axis_angle(R)[0], (_R,)),
+    "euler_to_matrix": (lambda a: rot3d.euler_to_matrix(a, "xyz", extrinsic=True),
+                        (_ANGLES,)),
+    "euler_to_quaternion": (
+        lambda a: rot3d.euler_to_quaternion(a, "zxz", extrinsic=False), (_ANGLES,)),
+    "quaternion_to_euler": (
+        lambda q: rot3d.quaternion_to_euler(q, "zyx", extrinsic=False), (_Q,)),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BATCH_OF_ONE))
+def test_a_batch_of_one_has_the_bits_of_its_row_in_a_large_batch(name):
+    fn, args = BATCH_OF_ONE[name]
+    big = fn(*args)
+    for i in (0, 7, B + 3, _N - 1):
+        one = fn(*(a[i : i + 1] for a in args))
+        nested = fn(*(a[i : i + 1][None] for a in args))
+        single = fn(*(a[i] for a in args))
+        assert one.shape == (1,) + big.shape[1:]
+        assert nested.shape == (1, 1) + big.shape[1:]
+        for got in (one[0], nested[0, 0], single):
+            assert np.array_equal(got, big[i]) and np.array_equal(
+                np.signbit(got), np.signbit(big[i]))
+
+
+def test_batch_of_one_passes_other_input_through():
+    q = _Q[:1]
+    # one batched argument and one unbatched: the broadcast batch shape (1,)
+    assert rot3d.quaternion_rotate(q, _V[0]).shape == (1, 3)
+    assert rot3d.quaternion_rotate(_Q[0], _V[:1][None]).shape == (1, 1, 3)
+    # a batch of one quaternion and many vectors: the general path
+    np.testing.assert_array_equal(rot3d.quaternion_rotate(q, _V[:5]),
+                                  rot3d.quaternion_rotate(_Q[0], _V[:5]))
+    # lists, float32, keyword arguments and empty batches are not touched
+    assert rot3d.quaternion_to_matrix([[1.0, 0, 0, 0]]).shape == (1, 3, 3)
+    assert rot3d.quaternion_to_matrix(q.astype(np.float32)).dtype == np.float32
+    assert rot3d.quaternion_to_matrix(q=q).shape == (1, 3, 3)
+    assert rot3d.quaternion_to_matrix(np.empty((0, 4))).shape == (0, 3, 3)
+    assert rot3d.slerp(_P[:1], _Q[:1], 0.5).shape == (1, 4)
+    # errors are those of the general path
+    with pytest.raises(ValueError, match="q contains NaN or infinite values"):
+        rot3d.quaternion_to_matrix(np.full((1, 4), np.nan))
