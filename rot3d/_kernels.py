@@ -44,6 +44,13 @@ _SAFE_MIN = _checks._SAFE_SQUARED_MIN
 _SAFE_MAX = _checks._SAFE_SQUARED_MAX
 
 
+#: Rows up to which a kernel may trade its branch-free per-row form (many NumPy calls on
+#: rows of scratch memory, fastest for large blocks) for fewer, wider calls (gathers and
+#: argmax, which branch per element but cost one call each); both give the same bits.
+#: Where the block machinery's per-call cost dominates, a call costs about 1 us.
+SMALL_BLOCK = 512
+
+
 def prepare(x: Any, name: str, core: tuple[int, ...]) -> np.ndarray:
     """A float64 array with trailing shape ``core``, not yet checked for finiteness
     (the kernels check each block). Errors are those of the simple path: a non-finite

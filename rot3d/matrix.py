@@ -28,6 +28,7 @@ from rot3d._checks import (
 )
 from rot3d._dtypes import keeps_float32
 from rot3d._kernels import (
+    SMALL_BLOCK,
     _add,
     _fail,
     _mul,
@@ -271,6 +272,17 @@ def _axis_angle_by_eig(m: np.ndarray) -> tuple[np.ndarray, float]:
 # ------------------------------------------------ fast paths (see rot3d._kernels)
 
 
+#: Entries ``r_ki r_kj`` of the Gram matrix ``R^T R`` for (i, j) = (0, 0), (1, 1),
+#: (2, 2), (0, 1), (0, 2), (1, 2), row k = 0, 1, 2 (the columns are r00, r01, ..., r22),
+#: and the products of the cofactors r11 r22 - r12 r21, r10 r22 - r12 r20 and
+#: r10 r21 - r11 r20.
+_GRAM_I, _GRAM_J = np.array([0, 1, 2, 0, 0, 1]), np.array([0, 1, 2, 1, 2, 2])
+_GRAM_LEFT = np.concatenate([_GRAM_I, _GRAM_I + 3, _GRAM_I + 6])
+_GRAM_RIGHT = np.concatenate([_GRAM_J, _GRAM_J + 3, _GRAM_J + 6])
+_COFACTOR_A = np.array([4, 3, 3, 5, 5, 4])
+_COFACTOR_B = np.array([8, 8, 7, 7, 6, 6])
+
+
 def _check_rotation_columns(c: np.ndarray, atol: float, validate: bool,
                             check: Callable[[], Any], tmp: np.ndarray) -> None:
     """Per-block version of :func:`rot3d._checks.as_rotation_matrices` on the ``(9, m)``
@@ -280,6 +292,24 @@ def _check_rotation_columns(c: np.ndarray, atol: float, validate: bool,
     if not finite(c):
         _fail(check)
     if not validate:
+        return
+    if c.shape[1] <= SMALL_BLOCK:
+        # the same operations in the same order, six Gram entries and the three
+        # cofactor terms at a time
+        p = c[_GRAM_LEFT] * c[_GRAM_RIGHT]
+        gram = p[0:6] + p[6:12]
+        gram += p[12:18]
+        gram[0:3] -= 1.0
+        if not np.abs(gram, out=gram).max() <= atol:
+            _fail(check)
+        terms = c[_COFACTOR_A] * c[_COFACTOR_B]
+        terms[0:3] -= terms[3:6]
+        cofactors = terms[0:3]
+        cofactors *= c[0:3]
+        det = cofactors[0] - cofactors[1]
+        det += cofactors[2]
+        if det.min() < 0:
+            _fail(check)
         return
     g, t, a = tmp
     for i, j in ((0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)):

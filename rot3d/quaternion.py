@@ -43,6 +43,7 @@ from rot3d._kernels import (
     _IDENTITY_4,
     _SAFE_MAX,
     _SAFE_MIN,
+    SMALL_BLOCK,
     _add,
     _div,
     _fail,
@@ -1387,6 +1388,44 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
         _add(out, 0.0, out=out)
 
 
+def _select_markley_row(K: np.ndarray, q: np.ndarray, tmp: np.ndarray, h: np.ndarray
+                        ) -> None:
+    """Row ``argmax(diag K)`` of Markley's ``K`` (its ten distinct entries in the rows
+    ``K``) into the ``(4, m)`` rows ``q``, without a branch per element (``tmp`` is
+    ``(2, m)``, ``h`` ``(4, m)`` scratch)."""
+    # Row j of K replaces the choice so far where its diagonal entry is strictly
+    # larger: the row of the first largest diagonal entry, as argmax.
+    best = tmp[0]
+    np.copyto(best, K[0])
+    larger: list[Any] = [None]  # row 0 is the choice to begin with
+    for j in (1, 2, 3):
+        larger.append(np.greater(K[j], best))
+        np.maximum(best, K[j], out=best)
+    # One-hot weights (the last j that was larger), and the chosen row as the sum of
+    # the rows times their weights: exact (x * 1 + 0 + ...), and unlike np.where,
+    # masked copies or a gather it does not branch per element.
+    weights = h[0:4]
+    taken = larger[3]
+    np.copyto(weights[3], taken)
+    for j in (2, 1):
+        np.greater(larger[j], taken, out=larger[j])
+        np.copyto(weights[j], larger[j])
+        np.logical_or(taken, larger[j], out=taken)
+    np.logical_not(taken, out=taken)
+    np.copyto(weights[0], taken)
+    with np.errstate(invalid="ignore"):  # inf * 0 for non-finite R: detected below
+        for i in range(4):
+            entries = _MARKLEY_ROWS[:, i]
+            _mul(K[entries[0]], weights[0], out=q[i])
+            for k in (1, 2, 3):
+                _mul(K[entries[k]], weights[k], out=tmp[1])
+                _add(q[i], tmp[1], out=q[i])
+
+
+#: Column indices for the gathers of the small-block paths.
+_COLUMN = np.arange(SMALL_BLOCK)
+
+
 def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callable[..., None]:
     check = (lambda: _checks.as_rotation_matrices(whole, "R", atol=atol)) if validate else (
         lambda: _checks.as_float_array(whole, "R"))
@@ -1401,35 +1440,13 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
         # The product reads contiguous rows about twice as fast as the (m, 9) block: the
         # copy made for the check pays off; without the check, it would not.
         markley_entries(c if validate else Rb.T, K)
-        # Row j of K replaces the choice so far where its diagonal entry is strictly
-        # larger: the row of the first largest diagonal entry, as argmax.
-        best = tmp[0]
-        np.copyto(best, K[0])
-        larger: list[Any] = [None]  # row 0 is the choice to begin with
-        for j in (1, 2, 3):
-            larger.append(np.greater(K[j], best))
-            np.maximum(best, K[j], out=best)
-        # One-hot weights (the last j that was larger), and the chosen row as the sum of
-        # the rows times their weights: exact (x * 1 + 0 + ...), and unlike np.where,
-        # masked copies or a gather it does not branch per element.
-        weights = h[0:4]
-        taken = larger[3]
-        np.copyto(weights[3], taken)
-        for j in (2, 1):
-            np.greater(larger[j], taken, out=larger[j])
-            np.copyto(weights[j], larger[j])
-            np.logical_or(taken, larger[j], out=taken)
-        np.logical_not(taken, out=taken)
-        np.copyto(weights[0], taken)
-        with np.errstate(invalid="ignore"):  # inf * 0 for non-finite R: detected below
-            for i in range(4):
-                entries = _MARKLEY_ROWS[:, i]
-                _mul(K[entries[0]], weights[0], out=q[i])
-                for k in (1, 2, 3):
-                    _mul(K[entries[k]], weights[k], out=tmp[1])
-                    _add(q[i], tmp[1], out=q[i])
+        if m <= SMALL_BLOCK:
+            # the row of the first largest diagonal entry, gathered
+            np.copyto(q, K[_MARKLEY_ROWS[np.argmax(K[0:4], axis=0)].T, _COLUMN[:m]])
+        else:
+            _select_markley_row(K, q, tmp, h)
         sq = tmp[1]
-        _sum_of_squares(q, sq, weights)  # the weights are used up
+        _sum_of_squares(q, sq, h)
         # A NaN or infinity anywhere in R reaches every row of K, so also this sum.
         if not (sq.min() >= _SAFE_MIN and sq.max() <= _SAFE_MAX):
             if not finite(Rb):
