@@ -654,6 +654,7 @@ def quaternion_to_euler(
 
 @_requires_extrinsic
 @keeps_float32("R")
+@batch_of_one((3, 3))
 def matrix_to_euler(
     R: Any, seq: str, *, extrinsic: bool, validate: bool = True, degrees: bool = False
 ) -> np.ndarray:
@@ -723,7 +724,7 @@ def matrix_to_euler(
     validate = check_flag(validate, "validate")
     single = matrix_to_quaternion(R, validate=validate) if _is_one_matrix(R) else None
     if single is not None:
-        angles = _quaternion_to_euler_unchecked(single, seq, extrinsic, stacklevel=4)
+        angles = _quaternion_to_euler_unchecked(single, seq, extrinsic, stacklevel=5)
         return np.rad2deg(angles) if degrees else angles
     arr = _kernels.prepare(R, "R", (3, 3))
 
@@ -733,7 +734,7 @@ def matrix_to_euler(
         return _euler_angles_and_locks(q, seq, extrinsic)
 
     angles, locked = blockwise(angles_and_locks, [arr], [(3, 3)], [(3,), ()])
-    _warn_gimbal_lock(locked != 0, seq, stacklevel=4)
+    _warn_gimbal_lock(locked != 0, seq, stacklevel=5)
     return np.rad2deg(angles) if degrees else angles
 
 

@@ -401,6 +401,7 @@ def _matrix_tolerance(R: np.ndarray, atol: Any) -> float:
 
 
 @keeps_float32("R")
+@batch_of_one((3, 3))
 def matrix_to_quaternion(
     R: Any, atol: float = ORTHOGONALITY_ATOL, *, validate: bool = True
 ) -> np.ndarray:
@@ -1350,11 +1351,24 @@ _MARKLEY_ROWS = np.array([[0, 4, 5, 6], [4, 1, 7, 8], [5, 7, 2, 9], [6, 8, 9, 3]
 def markley_entries(entries: np.ndarray, K: np.ndarray) -> None:
     """The ten distinct entries of ``K`` into the ``(10, m)`` rows ``K``, from the
     ``(9, m)`` entries ``r00, r01, ..., r22`` of ``m`` matrices (rows of scratch memory,
-    or the transpose of a ``(m, 9)`` block, which the product reads in its own layout):
-    one small matrix product, then the 1s of the diagonal."""
+    or the transpose of a ``(m, 9)`` block, which the product reads in its own layout).
+
+    The diagonal ``1 + tr`` and ``2 r_kk + (1 - tr)`` is computed element-wise, in the
+    order of :func:`single_from_matrix`; the six off-diagonal entries, sums of two terms
+    each (which round the same in any order), by one small matrix product. A BLAS sum of
+    three terms could be added in any order, and one matrix would then not get the bits
+    of a row of a batch."""
+    r00, r11, r22 = entries[0], entries[4], entries[8]
     with np.errstate(over="ignore", invalid="ignore"):  # non-finite R: detected later
-        np.matmul(_MARKLEY, entries, out=K)
-    _add(K[0:4], 1.0, out=K[0:4])
+        _add(r00, r11, out=K[0])
+        _add(K[0], r22, out=K[0])  # tr
+        _sub(1.0, K[0], out=K[1])  # 1 - tr
+        for k, r in ((2, r11), (3, r22), (4, r00)):  # K[4]: scratch until the product
+            _add(r, r, out=K[k])
+            _add(K[k], K[1], out=K[k])
+        np.copyto(K[1], K[4])
+        _add(K[0], 1.0, out=K[0])
+        np.matmul(_MARKLEY[4:], entries, out=K[4:])
 
 
 def _flip_mask(w: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -1477,8 +1491,8 @@ def single_from_matrix(R: Any, atol: float, validate: bool) -> np.ndarray | None
     sq = w * w + x * x + y * y + z * z
     if not _SAFE_MIN <= sq <= _SAFE_MAX:
         return None
-    n = math.sqrt(sq)
-    return np.array(_single_canonical(w / n, x / n, y / n, z / n))
+    r = 1.0 / math.sqrt(sq)  # a product with the reciprocal, as _canonical_into
+    return np.array(_single_canonical(w * r, x * r, y * r, z * r))
 
 
 def _norm4(v: list[float]) -> float | None:

@@ -178,9 +178,9 @@ def test_euler_angles_of_a_large_batch_equal_those_of_its_rows():
     difference = rot3d.quaternion_to_euler(q, "zyx", extrinsic=False) - big
     np.testing.assert_allclose(np.angle(np.exp(1j * difference)), 0.0, rtol=0, atol=4e-15)
     for i in (0, B, 2 * B + 2):
-        # one matrix: the quaternion by Python floats, rounded differently from BLAS
-        np.testing.assert_allclose(rot3d.matrix_to_euler(R[i], "zyx", extrinsic=False),
-                                   big[i], rtol=0, atol=4e-15)
+        # one matrix: the quaternion by Python floats, with the kernel's operations
+        np.testing.assert_array_equal(rot3d.matrix_to_euler(R[i], "zyx", extrinsic=False),
+                                      big[i])
         np.testing.assert_array_equal(rot3d.matrix_to_euler(R[i:i + 1], "zyx",
                                                             extrinsic=False)[0], big[i])
 
@@ -470,6 +470,11 @@ BATCH_OF_ONE = {
                         (_ANGLES,)),
     "euler_to_quaternion": (
         lambda a: rot3d.euler_to_quaternion(a, "zxz", extrinsic=False), (_ANGLES,)),
+    "matrix_to_quaternion": (rot3d.matrix_to_quaternion, (_R,)),
+    "matrix_to_quaternion_unchecked": (
+        lambda R: rot3d.matrix_to_quaternion(R, validate=False), (_R,)),
+    "matrix_to_euler": (lambda R: rot3d.matrix_to_euler(R, "zyx", extrinsic=False),
+                        (_R,)),
     "quaternion_to_euler": (
         lambda q: rot3d.quaternion_to_euler(q, "zyx", extrinsic=False), (_Q,)),
 }
