@@ -99,3 +99,11 @@ def _single_sinc(x: float) -> float:
         return float(np.sin(x)) / x
     t = float(np.tan(0.5 * x))
     return (t + t) / ((1.0 + t * t) * x)
+
+
+def _single_canonical_axis(a: list[float]) -> list[float]:
+    """:func:`_canonical_axes` for one vector of Python floats."""
+    for value in a:
+        if value != 0:
+            return [-x for x in a] if value < 0 else a
+    return a

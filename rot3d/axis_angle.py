@@ -50,14 +50,20 @@ from rot3d._kernels import (
     finite,
 )
 from rot3d._numerics import (
-    _TAYLOR_MAX,
     _canonical_axes,
     _one_minus_cos_over_square,
     _sinc,
+    _single_canonical_axis,
     _unit_axes,
 )
 from rot3d.matrix import rotation_matrix_x, single_rotation
-from rot3d.quaternion import _MATRIX_OF_ROTVEC_TERMS, from_matrix_kernel, to_rotvec_kernel
+from rot3d.quaternion import (
+    _MATRIX_OF_QUATERNION_TERMS,
+    from_matrix_kernel,
+    single_from_matrix,
+    single_unit_canonical_to_rotvec,
+    to_rotvec_kernel,
+)
 
 __all__ = [
     "axis_angle_to_matrix",
@@ -255,6 +261,7 @@ def _axis_near_half_turn(R: np.ndarray, cos_angle: np.ndarray, skew: np.ndarray)
 
 
 @keeps_float32("v")
+@batch_of_one((3,))
 def rotvec_to_matrix(v: Any) -> np.ndarray:
     """Rotation matrices from rotation vectors ``v = angle * axis``.
 
@@ -312,6 +319,7 @@ def identity_plus_hat_terms(vec: np.ndarray, a: Any, b: Any) -> np.ndarray:
 
 
 @keeps_float32("R")
+@batch_of_one((3, 3))
 def matrix_to_rotvec(
     R: Any, atol: float = ORTHOGONALITY_ATOL, *, validate: bool = True
 ) -> np.ndarray:
@@ -338,10 +346,9 @@ def matrix_to_rotvec(
     numpy.ndarray, shape (..., 3)
     """
     validate = check_flag(validate, "validate")
-    single = _single_axis_angle(R, atol, validate)
+    single = _single_matrix_to_rotvec(R, atol, validate)
     if single is not None:
-        axis, angle = single
-        return np.array([a * angle for a in axis])
+        return single
     arr, tol = _prepare_matrices(R, atol)
     # Two fast kernels (matrix -> canonical quaternion -> rotation vector) in place of
     # the axis-angle algorithm, which has no block kernel.
@@ -474,16 +481,6 @@ def axis_angle_to_matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
 # ------------------------------------------------ fast paths (see rot3d._kernels)
 
 
-def _rotvec_matrix_entries(x: Any, y: Any, z: Any, a: Any, b: Any) -> tuple[Any, ...]:
-    """``I + a [v]x + b [v]x^2`` entry by entry (rot3d.axis_angle.rotvec_to_matrix);
-    works on Python floats and on arrays alike, with the same operations."""
-    bxy, bxz, byz = b * x * y, b * x * z, b * y * z
-    ax, ay, az = a * x, a * y, a * z
-    return (1.0 - b * (y * y + z * z), bxy - az, bxz + ay,
-            bxy + az, 1.0 - b * (x * x + z * z), byz - ax,
-            bxz - ay, byz + ax, 1.0 - b * (x * x + y * y))
-
-
 def rotvec_coefficients(theta: np.ndarray, a: np.ndarray, b: np.ndarray,
                         t: np.ndarray) -> None:
     """``a = sin(theta) / theta`` and ``b = (1 - cos(theta)) / theta**2`` for positive
@@ -527,10 +524,25 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         _mul(c[0], bc[1:], out=p[4:6])
         _mul(c[1], bc[2], out=p[6])
         _mul(c, a, out=p[7:10])
+        # the diagonal's two products summed here, so that every entry of the BLAS sum
+        # has at most two non-zero terms (which round the same in any order; see
+        # quaternion._MATRIX_OF_QUATERNION_TERMS): single_rotvec_to_matrix's bits
+        _add(p[2], p[3], out=t)  # y y b + z z b
+        _add(p[1], p[2], out=p[2])  # x x b + y y b
+        _add(p[1], p[3], out=p[3])  # x x b + z z b
+        np.copyto(p[1], t)
         p[0] = 1.0
-        np.matmul(p.T, _MATRIX_OF_ROTVEC_TERMS, out=out)
+        np.matmul(p.T, _MATRIX_OF_QUATERNION_TERMS, out=out)
 
     return kernel
+
+
+def _single_matrix_to_rotvec(R: Any, atol: Any, validate: bool) -> np.ndarray | None:
+    """The two kernels of :func:`matrix_to_rotvec` on Python floats, or None."""
+    if type(atol) is not float:
+        return None  # the array path checks the tolerance
+    q = single_from_matrix(R, atol, validate)
+    return None if q is None else single_unit_canonical_to_rotvec(q)
 
 
 def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:
@@ -541,14 +553,23 @@ def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:
     sq = x * x + y * y + z * z
     if not _SAFE_MIN <= sq <= _SAFE_MAX:  # zero, extreme or non-finite: the array path
         return None
+    # the kernel's operations in its order (rotvec_coefficients, then the products and
+    # sums of rotvec_to_matrix_kernel), so that one vector gets the bits of a batch row
     theta = math.sqrt(sq)
-    if theta < _TAYLOR_MAX:
-        return None
-    a = float(np.sin(theta)) / theta
-    h = 0.5 * theta
-    s = float(np.sin(h)) / h
-    b = 0.5 * s * s
-    return np.array(_rotvec_matrix_entries(x, y, z, a, b)).reshape(3, 3)
+    t = float(np.tan(theta * 0.5))
+    den = (t * t + 1.0) * theta
+    a = (t + t) / den
+    b = (a * t) / theta
+    xb, yb, zb = x * b, y * b, z * b
+    xx, yy, zz = x * xb, y * yb, z * zb
+    xy, xz, yz = x * yb, x * zb, y * zb
+    ax, ay, az = x * a, y * a, z * a
+    # + 0.0: no negative zeros (the BLAS sum of the kernel adds a +0 term)
+    return np.array([
+        [1.0 - (yy + zz), xy - az + 0.0, xz + ay + 0.0],
+        [xy + az + 0.0, 1.0 - (xx + zz), yz - ax + 0.0],
+        [xz - ay + 0.0, yz + ax + 0.0, 1.0 - (xx + yy)],
+    ])
 
 
 def _unit3(v0: float, v1: float, v2: float) -> tuple[float, float, float, float] | None:
@@ -563,11 +584,6 @@ def _unit3(v0: float, v1: float, v2: float) -> tuple[float, float, float, float]
     return v0 / n, v1 / n, v2 / n, n
 
 
-def _single_canonical_axis(a: list[float]) -> list[float]:
-    for value in a:
-        if value != 0:
-            return [-x for x in a] if value < 0 else a
-    return a
 
 
 def single_axis_angle(R: Any, atol: float, validate: bool

@@ -52,7 +52,14 @@ from rot3d._kernels import (
     _sum_of_squares,
     finite,
 )
-from rot3d._numerics import _canonical_axes, _sinc, _single_sinc, _unit_axes, sinc_into
+from rot3d._numerics import (
+    _canonical_axes,
+    _sinc,
+    _single_canonical_axis,
+    _single_sinc,
+    _unit_axes,
+    sinc_into,
+)
 from rot3d.matrix import _check_rotation_columns, single_rotation
 
 __all__ = [
@@ -1041,6 +1048,9 @@ def multiply_kernel(p_whole: np.ndarray, q_whole: np.ndarray) -> Callable[..., N
 
 
 def single_multiply(p: Any, q: Any) -> np.ndarray | None:
+    """The Hamilton product of one pair on Python floats. It may differ from a row of
+    :func:`multiply_kernel` in the last bit: NumPy's complex product rounds as no
+    Python-float formula does (it may fuse a multiply and an add)."""
     a = _checks.single_floats(p, 4)
     b = _checks.single_floats(q, 4) if a is not None else None
     if a is None or b is None or not _checks.all_finite(a + b):
@@ -1252,11 +1262,32 @@ def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False
         _mul(u, s, out=r)
         np.matmul(r.T, _IDENTITY_3, out=out)  # finite: exact (see _IDENTITY_3)
         if at_pi.any():
-            out[at_pi] = _canonical_axes(out[at_pi])
+            out[at_pi] = _canonical_axes(out[at_pi]) + 0.0  # no -0 from the flip
         if tiny is not None:
             out[tiny] = _quaternion_to_rotvec(np.broadcast_to(qb, (m, 4))[tiny])
 
     return kernel
+
+
+def single_unit_canonical_to_rotvec(q: np.ndarray) -> np.ndarray | None:
+    """:func:`to_rotvec_kernel` (``unit_canonical=True``) for one canonical unit
+    quaternion, on Python floats with the kernel's operations; None where the kernel
+    hands the row to the general code."""
+    w, x, y, z = q.tolist()
+    s = x * x + y * y + z * z
+    if s < _SAFE_MIN:
+        if x == 0.0 and y == 0.0 and z == 0.0:
+            return np.zeros(3)
+        return None
+    s = math.sqrt(s)
+    f = float(np.arctan2(s, w))
+    f = f + f
+    k = f / s
+    # + 0.0 as the kernel's product with the identity (x * 1 + 0 * ...)
+    r = [x * k + 0.0, y * k + 0.0, z * k + 0.0]
+    if f == math.pi:
+        r = [c + 0.0 for c in _single_canonical_axis(r)]
+    return np.array(r)
 
 
 def _norms_into(c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> bool:
@@ -1491,8 +1522,8 @@ def single_from_matrix(R: Any, atol: float, validate: bool) -> np.ndarray | None
     sq = w * w + x * x + y * y + z * z
     if not _SAFE_MIN <= sq <= _SAFE_MAX:
         return None
-    r = 1.0 / math.sqrt(sq)  # a product with the reciprocal, as _canonical_into
-    return np.array(_single_canonical(w * r, x * r, y * r, z * r))
+    inv = 1.0 / math.sqrt(sq)  # a product with the reciprocal, as _canonical_into
+    return np.array(_single_canonical(w * inv, x * inv, y * inv, z * inv))
 
 
 def _norm4(v: list[float]) -> float | None:

@@ -462,6 +462,9 @@ _R = rot3d.quaternion_to_matrix(_Q)
 #: (rot3d._blocks.batch_of_one), with batched arguments.
 BATCH_OF_ONE = {
     "quaternion_canonical": (rot3d.quaternion_canonical, (_Q,)),
+    "rotvec_to_matrix": (rot3d.rotvec_to_matrix, (_V,)),
+    "rotvec_to_matrix_small": (rot3d.rotvec_to_matrix, (1e-7 * _V,)),
+    "matrix_to_rotvec": (rot3d.matrix_to_rotvec, (_R,)),
     "quaternion_rotate": (rot3d.quaternion_rotate, (_Q, _V)),
     "quaternion_to_matrix": (rot3d.quaternion_to_matrix, (_Q,)),
     "slerp": (rot3d.slerp, (_P, _Q, _T)),
