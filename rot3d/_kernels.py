@@ -94,6 +94,29 @@ def finite(a: np.ndarray) -> bool:
     return bool(np.isfinite(a.min()) and np.isfinite(a.max()))
 
 
+#: Rows (or columns) per BLAS call of the kernels' small matrix products. OpenBLAS
+#: computes a product of at most 2^18 multiply-adds on one thread, and 2048 x 10 x 9
+#: stays below that; a multi-threaded product waits for a free core on a busy machine
+#: (measured: matrix -> quaternion at N = 10^4 19 times slower than SciPy under load).
+PRODUCT_ROWS = 2048
+
+
+def product_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
+    """``out = a @ b`` for a long ``(m, k)`` ``a`` and a small ``(k, n)`` ``b``, or a
+    small ``(n, k)`` ``a`` and a long ``(k, m)`` ``b``, in pieces of
+    :data:`PRODUCT_ROWS` along the long axis. The kernels' products have coefficients 0
+    and +-1 and at most two non-zero terms per entry, so the pieces round as one
+    product would."""
+    if a.shape[0] >= b.shape[1]:
+        for start in range(0, a.shape[0], PRODUCT_ROWS):
+            stop = start + PRODUCT_ROWS
+            np.matmul(a[start:stop], b, out=out[start:stop])
+    else:
+        for start in range(0, b.shape[1], PRODUCT_ROWS):
+            stop = start + PRODUCT_ROWS
+            np.matmul(a, b[:, start:stop], out=out[:, start:stop])
+
+
 def _sum_of_squares_flat(flat: np.ndarray) -> Any:
     """``flat @ flat`` for a contiguous 1-D array, by single-threaded BLAS calls (see
     :data:`DOT_PIECE`)."""

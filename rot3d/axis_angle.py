@@ -48,6 +48,7 @@ from rot3d._kernels import (
     _mul,
     _sum_of_squares,
     finite,
+    product_into,
 )
 from rot3d._numerics import (
     _canonical_axes,
@@ -532,7 +533,7 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         _add(p[1], p[3], out=p[3])  # x x b + z z b
         np.copyto(p[1], t)
         p[0] = 1.0
-        np.matmul(p.T, _MATRIX_OF_QUATERNION_TERMS, out=out)
+        product_into(p.T, _MATRIX_OF_QUATERNION_TERMS, out)
 
     return kernel
 

@@ -51,6 +51,7 @@ from rot3d._kernels import (
     _sub,
     _sum_of_squares,
     finite,
+    product_into,
 )
 from rot3d._numerics import (
     _canonical_axes,
@@ -981,7 +982,7 @@ def to_matrix_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
         p[0] = 1.0
         # One small matrix product assembles all nine entries, written row by row
         # straight into the output (NumPy arithmetic into its strided columns is slow).
-        np.matmul(p.T, _MATRIX_OF_QUATERNION_TERMS, out=out)
+        product_into(p.T, _MATRIX_OF_QUATERNION_TERMS, out)
 
     return kernel
 
@@ -1111,7 +1112,7 @@ def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., Non
             _mul(dst, scale, out=dst)
             _add(vk, dst, out=dst)
         if finite(r):
-            np.matmul(r.T, _IDENTITY_3, out=out)  # exact; see _IDENTITY_3
+            product_into(r.T, _IDENTITY_3, out)  # exact; see _IDENTITY_3
         else:
             np.copyto(out, r.T)  # finite input that overflowed, as in the simple formula
 
@@ -1260,7 +1261,7 @@ def to_rotvec_kernel(whole: np.ndarray, name: str, unit_canonical: bool = False
         _div(f, s, out=s)
         r = tmp[0:3]
         _mul(u, s, out=r)
-        np.matmul(r.T, _IDENTITY_3, out=out)  # finite: exact (see _IDENTITY_3)
+        product_into(r.T, _IDENTITY_3, out)  # finite: exact (see _IDENTITY_3)
         if at_pi.any():
             out[at_pi] = _canonical_axes(out[at_pi]) + 0.0  # no -0 from the flip
         if tiny is not None:
@@ -1352,7 +1353,7 @@ def slerp_kernel(p_whole: np.ndarray, q_whole: np.ndarray, t_whole: np.ndarray
             np.copyto(out, _slerp(pb, qb, tb[:, 0]))
             return
         _div(d, sq, out=d)
-        np.matmul(d.T, _IDENTITY_4, out=out)  # finite: exact (see _IDENTITY_3)
+        product_into(d.T, _IDENTITY_4, out)  # finite: exact (see _IDENTITY_3)
 
     return kernel
 
@@ -1399,7 +1400,7 @@ def markley_entries(entries: np.ndarray, K: np.ndarray) -> None:
             _add(K[k], K[1], out=K[k])
         np.copyto(K[1], K[4])
         _add(K[0], 1.0, out=K[0])
-        np.matmul(_MARKLEY[4:], entries, out=K[4:])
+        product_into(_MARKLEY[4:], entries, K[4:])
 
 
 def _flip_mask(w: np.ndarray, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
@@ -1426,7 +1427,7 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     else:
         np.copysign(sign, q[0], out=sign)  # w != 0: the sign of w
     _mul(q, sign, out=q)
-    np.matmul(q.T, _IDENTITY_4, out=out)
+    product_into(q.T, _IDENTITY_4, out)
     # With w > 0 in every row, each entry of the product is a sum with the term
     # w * 0 = +0.0, so none is -0.0; only rows with w = 0 need the + 0.0.
     if zero_w:
@@ -1479,12 +1480,12 @@ def from_matrix_kernel(whole: np.ndarray, atol: float, validate: bool) -> Callab
         m = out.shape[0]
         w = scratch(30, m)
         K, q, tmp, c, h = w[0:10], w[10:14], w[14:17], w[17:26], w[26:30]
+        # Contiguous rows: the check, the element-wise diagonal and the product read
+        # them several times faster than the strided columns of the (m, 9) block.
+        np.copyto(c, Rb.T)
         if validate:
-            np.copyto(c, Rb.T)
             _check_rotation_columns(c, atol, validate, check, tmp)
-        # The product reads contiguous rows about twice as fast as the (m, 9) block: the
-        # copy made for the check pays off; without the check, it would not.
-        markley_entries(c if validate else Rb.T, K)
+        markley_entries(c, K)
         if m <= SMALL_BLOCK:
             # the row of the first largest diagonal entry, gathered
             np.copyto(q, K[_MARKLEY_ROWS[np.argmax(K[0:4], axis=0)].T, _COLUMN[:m]])

@@ -134,7 +134,7 @@ def _hopf_block(out: np.ndarray, ub: np.ndarray) -> None:
     np.multiply(f, t2, out=q[0:2])  # w, x
     np.multiply(f[1], t[1], out=q[2])  # y
     np.multiply(f[0], t[0], out=q[3])  # z
-    np.matmul(q.T, _kernels._IDENTITY_4, out=out)  # exact for finite rows
+    _kernels.product_into(q.T, _kernels._IDENTITY_4, out)  # exact for finite rows
 
 
 def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.ndarray:
