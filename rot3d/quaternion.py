@@ -528,6 +528,7 @@ def quaternion_to_axis_angle(q: Any, *, degrees: bool = False) -> tuple:
 
 
 @keeps_float32("v")
+@batch_of_one((3,))
 def rotvec_to_quaternion(v: Any) -> np.ndarray:
     """Canonical unit quaternions of rotation vectors: ``[cos(t/2), sin(t/2)/t v]``,
     ``t = |v|`` (``sin(t/2)/t`` is evaluated by its Taylor series for tiny ``t``).
@@ -542,8 +543,11 @@ def rotvec_to_quaternion(v: Any) -> np.ndarray:
     numpy.ndarray, shape (..., 4)
         Canonical (``w >= 0``) unit quaternions.
     """
+    single = single_rotvec_to_quaternion(v)
+    if single is not None:
+        return single
     arr = _kernels.prepare(v, "v", (3,))
-    return blockwise(_rotvec_to_quaternion, [arr], [(3,)], [(4,)])
+    return map_rows(rotvec_to_quaternion_kernel(arr), [arr], [(3,)], (4,))
 
 
 def _rotvec_to_quaternion(v: np.ndarray) -> np.ndarray:
@@ -1289,6 +1293,53 @@ def single_unit_canonical_to_rotvec(q: np.ndarray) -> np.ndarray | None:
     if f == math.pi:
         r = [c + 0.0 for c in _single_canonical_axis(r)]
     return np.array(r)
+
+
+def rotvec_to_quaternion_kernel(whole: np.ndarray) -> Callable[..., None]:
+    """Kernel of :func:`_rotvec_to_quaternion`, with its operations in its order: the
+    half angle, ``cos``, ``0.5 sinc`` times ``v``, then the canonical sign. Zero,
+    extreme and non-finite rows are left to the general code."""
+
+    def kernel(out: np.ndarray, vb: np.ndarray) -> None:
+        m = vb.shape[0]
+        w = scratch(11, m)
+        c, q, half, s, tmp = w[0:3], w[3:7], w[7], w[8], w[9:11]
+        np.copyto(c, vb.T)  # a (1, 3) block broadcasts
+        _sum_of_squares(c, half, q[0:3])
+        if not (half.min() >= _SAFE_MIN and half.max() <= _SAFE_MAX):
+            if not finite(c):
+                _fail(lambda: as_vectors(whole, "v"))
+            np.copyto(out, _rotvec_to_quaternion(np.broadcast_to(vb, (m, 3))))
+            return
+        np.sqrt(half, out=half)
+        _mul(0.5, half, out=half)
+        np.cos(half, out=q[0])
+        sinc_into(half, s, tmp)
+        _mul(0.5, s, out=s)
+        _mul(s, c, out=q[1:4])
+        if (q[0] == 0).any():  # the full rule: the first non-zero component positive
+            np.copysign(1.0, np.subtract(0.5, canonical_flip(*q)), out=s)
+        else:
+            np.copysign(1.0, q[0], out=s)
+        _mul(q, s, out=q)
+        _add(q, 0.0, out=q)  # no negative zeros, as _canonical
+        product_into(q.T, _IDENTITY_4, out)  # finite: exact (see _IDENTITY_3)
+
+    return kernel
+
+
+def single_rotvec_to_quaternion(v: Any) -> np.ndarray | None:
+    """:func:`rotvec_to_quaternion_kernel` for one vector, on Python floats."""
+    vec = _checks.single_floats(v, 3)
+    if vec is None:
+        return None
+    x, y, z = vec
+    sq = x * x + y * y + z * z
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # zero, extreme or non-finite: the array path
+        return None
+    half = 0.5 * math.sqrt(sq)
+    s = 0.5 * _single_sinc(half)
+    return np.array(_single_canonical(float(np.cos(half)), s * x, s * y, s * z))
 
 
 def _norms_into(c: np.ndarray, norm: np.ndarray, tmp: np.ndarray) -> bool:

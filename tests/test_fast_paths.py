@@ -465,6 +465,7 @@ BATCH_OF_ONE = {
     "rotvec_to_matrix": (rot3d.rotvec_to_matrix, (_V,)),
     "rotvec_to_matrix_small": (rot3d.rotvec_to_matrix, (1e-7 * _V,)),
     "matrix_to_rotvec": (rot3d.matrix_to_rotvec, (_R,)),
+    "rotvec_to_quaternion": (rot3d.rotvec_to_quaternion, (3 * _V,)),
     "quaternion_rotate": (rot3d.quaternion_rotate, (_Q, _V)),
     "quaternion_to_matrix": (rot3d.quaternion_to_matrix, (_Q,)),
     "slerp": (rot3d.slerp, (_P, _Q, _T)),
@@ -515,3 +516,19 @@ def test_batch_of_one_passes_other_input_through():
     # errors are those of the general path
     with pytest.raises(ValueError, match="q contains NaN or infinite values"):
         rot3d.quaternion_to_matrix(np.full((1, 4), np.nan))
+
+
+def test_rotvec_to_quaternion_kernel_equals_the_simple_formula():
+    from rot3d.quaternion import _rotvec_to_quaternion
+
+    rng = np.random.default_rng(8)
+    v = rng.standard_normal((3 * B + 5, 3)) * rng.uniform(0.1, 10.0, (3 * B + 5, 1))
+    v[::13] = 0.0  # the identity: the general code's rows
+    v[1:4] = [[np.pi, 0, 0], [0, -np.pi, 0], [0, 0, 3 * np.pi]]  # w = 0 and w < 0
+    v[4] = [1e-9, 0, 0]  # the Taylor branch of sinc
+    v[5] = [1e-160, 0, 0]  # a square below the safe range
+    got = rot3d.rotvec_to_quaternion(v)
+    want = _rotvec_to_quaternion(v)
+    assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
+    for i in range(12):
+        assert np.array_equal(rot3d.rotvec_to_quaternion(v[i]), got[i])
