@@ -527,3 +527,81 @@ def linked(expr: str) -> str:
         api_link(piece) if k % 2 else re.sub(special, r"\\\1", piece)
         for k, piece in enumerate(pieces)
     )
+
+
+# --- Chapter 5 and appendix "How rot3d is made fast": benchmarks ---
+
+
+def benchmark_blocks(path: Any, stop: str = "## Part IV") -> list[Any]:
+    """The paragraphs (str, without leading ``#``) and pipe tables
+    (``(header, rows)``) of a Markdown file written by ``benchmarks/``,
+    up to the first line that starts with ``stop``.
+
+    >>> import tempfile, pathlib
+    >>> f = pathlib.Path(tempfile.mkdtemp()) / "r.md"
+    >>> _ = f.write_text("# T\\nMeasured on X.\\n\\n| a | b |\\n"
+    ...                  "|---|---|\\n| 1 | 2 |\\n## Part IV\\n")
+    >>> benchmark_blocks(f)
+    ['T', 'Measured on X.', (['a', 'b'], [['1', '2']])]
+    """
+    import re
+    from pathlib import Path
+
+    blocks: list[Any] = []
+    table: list[list[str]] = []
+    text = Path(path).read_text(encoding="utf-8")
+    for line in [*text.splitlines(), ""]:
+        if line.startswith(stop):
+            line = ""
+            stopped = True
+        else:
+            stopped = False
+        if line.startswith("|"):
+            cells = [c.strip().replace("\\|", "|") for c in
+                     re.split(r"(?<!\\)\|", line.strip().strip("|"))]
+            if not all(set(c) <= set("-: ") for c in cells):
+                table.append(cells)
+            continue
+        if table:
+            blocks.append((table[0], table[1:]))
+            table = []
+        if stopped:
+            break
+        if line.strip():
+            blocks.append(line.strip().lstrip("#").strip())
+    return blocks
+
+
+def benchmark_tables(
+    blocks: Sequence[Any],
+) -> list[tuple[list[str], list[list[str]]]]:
+    """The tables of :func:`benchmark_blocks`, in order."""
+    return [block for block in blocks if isinstance(block, tuple)]
+
+
+def benchmark_columns(
+    data: tuple[list[str], list[list[str]]],
+    names: Sequence[tuple[str, str]],
+    rows: Any = None,
+) -> Any:
+    """The columns of a benchmark table named by ``(header, new name)``
+    pairs, as a Markdown table; ``rows`` (a predicate on a row) keeps
+    some rows.
+
+    >>> benchmark_columns((["op", "x", "y"], [["a", "1", "2"]]),
+    ...                   [("op", "operation"), ("y", "Y")]).data
+    '| operation | Y |\\n|---|---|\\n| a | 2 |'
+    """
+    header, body = data
+    index = [header.index(name) for name, _ in names]
+    kept = [row for row in body if rows is None or rows(row)]
+    return table([new for _, new in names],
+                 [[row[i] for i in index] for row in kept])
+
+
+def measured_on(blocks: Sequence[Any]) -> Any:
+    """The "Measured ..." sentence of a benchmark file, as a quote."""
+    from IPython.display import Markdown
+
+    return Markdown("> " + next(b for b in blocks if isinstance(b, str)
+                                and b.startswith("Measured")))
