@@ -506,6 +506,17 @@ def axis_angle_to_matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
+    try:
+        th = as_real_array(angle, "angle")
+        ax = _kernels.prepare(axis, "axis", (3,))
+        np.broadcast_shapes(ax.shape[:-1], th.shape)
+    except (TypeError, ValueError):
+        return _matrix_by_basis(axis, angle)  # the errors of the simple path
+    # Block by block: the bases and the two matrix products are arrays of the batch size.
+    return blockwise(_matrix_by_basis, [ax, th], [(3,), ()], [(3, 3)])
+
+
+def _matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
     u, theta = _unit_axes(axis, angle)
     v, w = _complement_of_unit(u)
     T = np.stack([u, v, w], axis=-1)

@@ -8,11 +8,12 @@ rule) in radians.
 
 from __future__ import annotations
 
+from math import prod
 from typing import Any
 
 import numpy as np
 
-from rot3d._blocks import blockwise
+from rot3d._blocks import BLOCK_ROWS, blockwise
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
     angles_in_radians,
@@ -132,6 +133,21 @@ def is_rotation_matrix(R: Any, atol: float = ORTHOGONALITY_ATOL) -> np.ndarray:
     """
     arr = check_trailing_shape(as_real_array(R, "R"), (3, 3), "R")
     tol = check_tolerance(atol, "atol")
+    batch = arr.shape[:-2]
+    n = prod(batch)
+    if n <= 2 * BLOCK_ROWS:
+        return _is_rotation(arr, tol)
+    # Block by block: the checks' temporaries (a dozen arrays of the batch size, and
+    # LAPACK's copies for det) stay a few thousand rows; the rows are independent.
+    flat = arr.reshape(n, 3, 3)
+    ok = np.empty(n, dtype=bool)
+    for start in range(0, n, BLOCK_ROWS):
+        stop = min(start + BLOCK_ROWS, n)
+        ok[start:stop] = _is_rotation(flat[start:stop], tol)
+    return ok.reshape(batch)
+
+
+def _is_rotation(arr: np.ndarray, tol: float) -> np.ndarray:
     finite = np.isfinite(arr).all(axis=(-2, -1))
     if not finite.all():
         arr = np.where(finite[..., None, None], arr, 0.0)  # keep NaN out of the arithmetic
