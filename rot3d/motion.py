@@ -35,7 +35,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import blockwise
+from rot3d._blocks import BLOCK_ROWS, blockwise
 from rot3d._checks import (
     as_float_array,
     as_quaternions,
@@ -206,7 +206,23 @@ def angular_velocity(q: Any, t: Any, frame: str = "body") -> np.ndarray:
     """
     _check_choice(frame, "frame", FRAMES)
     times = _as_times(t, "t")
-    unit = as_quaternions(q, "q")
+    try:
+        raw = _kernels.prepare(q, "q", (4,))
+    except (TypeError, ValueError):
+        raw = None
+    n = len(times)
+    if raw is not None and raw.ndim >= 2 and raw.shape[0] == n > 2:
+        per_sample = raw.size // (4 * n)
+        if n * per_sample > 2 * BLOCK_ROWS:
+            # Block by block along time (each row needs its two neighbours): the
+            # normalised copy, the chords and the products stay a few thousand rows.
+            return _velocity_by_blocks(q, raw, times, frame,
+                                       max(3, BLOCK_ROWS // max(per_sample, 1)))
+    return _velocity(as_quaternions(q, "q"), times, frame)
+
+
+def _velocity(unit: np.ndarray, times: np.ndarray, frame: str) -> np.ndarray:
+    """:func:`angular_velocity` of the normalised ``unit`` (the whole-array formula)."""
     if unit.ndim < 2 or unit.shape[0] != len(times):
         raise ValueError(
             f"q must have shape (N, ..., 4) with N = len(t) = {len(times)} samples along "
@@ -230,6 +246,50 @@ def angular_velocity(q: Any, t: Any, frame: str = "body") -> np.ndarray:
         omega[-1] = _one_sided(-h[-1], -(h[-1] + h[-2]), -chord[-1], two_last)
     if frame == "space":
         omega = quaternion_rotate(unit, omega)
+    return omega
+
+
+def _velocity_by_blocks(q: Any, raw: np.ndarray, times: np.ndarray, frame: str,
+                        rows: int) -> np.ndarray:
+    """:func:`_velocity` of ``raw`` (``N > 2`` samples), ``rows`` samples at a time,
+    with the same operations on each row (so the same bits). A ValueError in a block
+    (a zero or non-finite quaternion) is replaced by the one of the whole array."""
+    n = len(times)
+    starts = [s for s in range(0, n, rows) if s <= n - 2 or s == 0]  # last block >= 2 rows
+    omega = np.empty(raw.shape[:-1] + (3,))
+    for i, lo in enumerate(starts):
+        hi = starts[i + 1] if i + 1 < len(starts) else n
+        try:
+            omega[lo:hi] = _velocity_rows(raw, times, lo, hi, frame)
+        except ValueError:
+            _velocity(as_quaternions(q, "q"), times, frame)
+            raise
+    return omega
+
+
+def _velocity_rows(raw: np.ndarray, times: np.ndarray, lo: int, hi: int, frame: str
+                   ) -> np.ndarray:
+    """Rows ``lo:hi`` of :func:`_velocity` from the samples ``lo - 1 .. hi`` (the
+    samples ``0 .. 2`` and ``N - 3 .. N - 1`` for the end rows)."""
+    n = len(times)
+    a, b = max(lo - 1, 0), min(hi + 1, n)
+    unit = as_quaternions(raw[a:b], "q")
+    h = np.diff(times[a:b]).reshape((b - a - 1,) + (1,) * (unit.ndim - 1))
+    conj = quaternion_conjugate(unit)
+    chord = quaternion_to_rotvec(quaternion_multiply(conj[:-1], unit[1:]))  # chord_(a + j)
+    omega = np.empty((hi - lo,) + unit.shape[1:-1] + (3,))
+    i0, i1 = max(lo, 1) - a, min(hi, n - 1) - a  # the inside rows, indexed from a
+    hp, hm = h[i0:i1], h[i0 - 1:i1 - 1]
+    omega[i0 + a - lo:i1 + a - lo] = ((hm * hm * chord[i0:i1] + hp * hp * chord[i0 - 1:i1 - 1])
+                                      / (hp * hm * (hp + hm)))
+    if lo == 0:
+        two_first = quaternion_to_rotvec(quaternion_multiply(conj[0], unit[2]))
+        omega[0] = _one_sided(h[0], h[0] + h[1], chord[0], two_first)
+    if hi == n:
+        two_last = quaternion_to_rotvec(quaternion_multiply(conj[-1], unit[-3]))
+        omega[-1] = _one_sided(-h[-1], -(h[-1] + h[-2]), -chord[-1], two_last)
+    if frame == "space":
+        omega = quaternion_rotate(unit[lo - a:hi - a], omega)
     return omega
 
 
@@ -326,13 +386,17 @@ def integrate_angular_velocity(
     if frame == "space":
         # q' = 1/2 w q is the conjugate of the body-frame equation r' = 1/2 r (-w) for
         # r = q*, and every method commutes with conjugation: integrate that one.
-        body = _integrate_body(-rates, steps, quaternion_conjugate(start), method)
-        return quaternion_conjugate(body)
+        body = _integrate_body(rates, steps, quaternion_conjugate(start), method,
+                               negate=True)
+        # the conjugate in place: quaternion_conjugate negates x, y, z (w is -(-w))
+        np.negative(body[..., 1:], out=body[..., 1:])
+        return body
     return _integrate_body(rates, steps, start, method)
 
 
 def _integrate_body(rates: np.ndarray, steps: np.ndarray, start: np.ndarray,
-                    method: str) -> np.ndarray:
+                    method: str, negate: bool = False) -> np.ndarray:
+    """The body-frame integration of ``rates`` (of ``-rates`` if ``negate``)."""
     n = rates.shape[0]
     batch = rates.shape[1:-1]
     m = int(np.prod(batch, dtype=np.int64))
@@ -340,16 +404,27 @@ def _integrate_body(rates: np.ndarray, steps: np.ndarray, start: np.ndarray,
     seq[0] = start.reshape(m, 4)
     if n > 1:
         h = steps.reshape((n - 1,) + (1,) * (rates.ndim - 1))
-        seq[1:] = _step_quaternions(rates, h, steps, method).reshape(n - 1, m, 4)
-    return _prefix_products(seq).reshape((n,) + batch + (4,))
+        if method in ("exact", "euler"):
+            # Each step needs only its own rate: block by block along time, written
+            # straight into seq (the same operations on each row, so the same bits).
+            rows = max(1, BLOCK_ROWS // max(m, 1))
+            for lo in range(0, n - 1, rows):
+                hi = min(lo + rows, n - 1)
+                part = rates[lo:hi + 1]
+                seq[1 + lo:1 + hi] = _step_quaternions(
+                    -part if negate else part, h[lo:hi], steps[lo:hi], method
+                ).reshape(hi - lo, m, 4)
+        else:  # the midpoint rates interpolate between neighbours: whole arrays
+            seq[1:] = _step_quaternions(-rates if negate else rates, h, steps,
+                                        method).reshape(n - 1, m, 4)
+    return _prefix_products(seq, overwrite=True).reshape((n,) + batch + (4,))
 
 
 def _step_quaternions(rates: np.ndarray, h: np.ndarray, steps: np.ndarray, method: str
                       ) -> np.ndarray:
     """``p_k`` of each step (body frame), shape ``(N - 1, ..., 4)``."""
     if method == "exact":
-        half = 0.5 * h * rates[:-1]
-        return blockwise(quaternion_exp, [half], [(3,)], [(4,)])
+        return quaternion_exp(0.5 * h * rates[:-1])
     a1 = 0.5 * rates[:-1]  # the pure quaternion 1/2 omega at the start of the step
     if method == "euler":
         p = _pure(h * a1)
@@ -417,7 +492,7 @@ def _multiply_rows(out: np.ndarray, a: np.ndarray, b: np.ndarray) -> None:
     _kernels.multiply_into(out, a, b)
 
 
-def _prefix_products(seq: np.ndarray) -> np.ndarray:
+def _prefix_products(seq: np.ndarray, overwrite: bool = False) -> np.ndarray:
     """Inclusive prefix products ``P[k] = seq[0] seq[1] ... seq[k]`` along axis 0 of a
     ``(n, m, 4)`` array (``m`` independent sequences).
 
@@ -427,7 +502,8 @@ def _prefix_products(seq: np.ndarray) -> np.ndarray:
     totals' own prefix products come from a recursive call on ``(c, m, 4)``, and a
     second pass runs the prefix products inside each chunk, each chunk starting from
     the product of all chunks before it. About ``2 n m`` products in ``2 L`` calls,
-    plus two transposing copies.
+    plus one transposing copy. With ``overwrite`` the result is written into ``seq``
+    (so the peak is two arrays of its size), else into a new array.
     """
     n, m = seq.shape[:2]
     if n <= 1:
@@ -440,29 +516,50 @@ def _prefix_products(seq: np.ndarray) -> np.ndarray:
             _multiply_rows(out[j], out[j - 1], seq[j])
         return out
     length = -(-n // chunks)
-    padded = np.empty((chunks * length, m, 4))
-    padded[:n] = seq
-    padded[n:] = (1.0, 0.0, 0.0, 0.0)
-    slabs = np.ascontiguousarray(
-        padded.reshape(chunks, length, m, 4).transpose(1, 0, 2, 3)
-    ).reshape(length, chunks * m, 4)
+    # slabs[j] holds row j of every chunk (the rows past n are the identity), written
+    # through a transposed view: no padded copy of seq.
+    slabs = np.empty((length, chunks * m, 4))
+    by_chunk = slabs.reshape(length, chunks, m, 4).transpose(1, 0, 2, 3)
+    full, rest = divmod(n, length)
+    by_chunk[:full] = seq[: full * length].reshape(full, length, m, 4)
+    if rest:
+        by_chunk[full, :rest] = seq[full * length :]
+        by_chunk[full, rest:] = (1.0, 0.0, 0.0, 0.0)
+        full += 1
+    by_chunk[full:] = (1.0, 0.0, 0.0, 0.0)
     totals = slabs[0].copy()
     spare = np.empty_like(totals)
     for j in range(1, length):
         _multiply_rows(spare, totals, slabs[j])
         totals, spare = spare, totals
     before = _prefix_products(totals.reshape(chunks, m, 4))  # inclusive over chunks
-    # chunk i > 0 starts from the product of the chunks before it
-    res = np.empty_like(slabs)
-    res[0, :m] = slabs[0, :m]
-    _multiply_rows(res[0, m:], before[:-1].reshape(-1, 4), slabs[0, m:])
-    for j in range(1, length):
-        _multiply_rows(res[j], res[j - 1], slabs[j])
-    out = res.reshape(length, chunks, m, 4).transpose(1, 0, 2, 3).reshape(-1, m, 4)
-    return np.ascontiguousarray(out[:n])
+    # chunk i > 0 starts from the product of the chunks before it; each result row j
+    # goes back into seq (rows j, j + length, ...), which is no longer needed
+    out = seq if overwrite else np.empty((n, m, 4))
+    prev, cur = totals, spare
+    prev[:m] = slabs[0, :m]
+    _multiply_rows(prev[m:], before[:-1].reshape(-1, 4), slabs[0, m:])
+    for j in range(length):
+        if j:
+            _multiply_rows(cur, prev, slabs[j])
+            prev, cur = cur, prev
+        count = len(range(j, n, length))
+        out[j::length] = prev.reshape(chunks, m, 4)[:count]
+    return out
 
 
 # ------------------------------------------------------------------ Jacobians
+
+
+def _jacobian_blocks(fn: Any, v: Any) -> np.ndarray:
+    """``fn(v)`` (a ``(..., 3, 3)`` Jacobian of rotation vectors) block by block: the
+    coefficients and the nine entries are arrays of the batch size. The errors are
+    those of ``fn`` on the whole input."""
+    try:
+        vec = _kernels.prepare(v, "v", (3,))
+    except (TypeError, ValueError):
+        return fn(v)
+    return blockwise(fn, [vec], [(3,)], [(3, 3)])
 
 
 def _axis_and_angle(v: Any) -> tuple[np.ndarray, np.ndarray]:
@@ -511,6 +608,10 @@ def so3_left_jacobian(v: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
+    return _jacobian_blocks(_left_jacobian, v)
+
+
+def _left_jacobian(v: Any) -> np.ndarray:
     u, theta = _axis_and_angle(v)
     a1, a2 = _jacobian_coefficients(theta)
     return identity_plus_hat_terms(u, a1, a2)
@@ -534,6 +635,10 @@ def so3_right_jacobian(v: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
+    return _jacobian_blocks(_right_jacobian, v)
+
+
+def _right_jacobian(v: Any) -> np.ndarray:
     u, theta = _axis_and_angle(v)
     a1, a2 = _jacobian_coefficients(theta)
     return identity_plus_hat_terms(u, -a1, a2)
@@ -574,6 +679,10 @@ def so3_left_jacobian_inverse(v: Any) -> np.ndarray:
     ValueError
         If some ``|v| >= 2 pi``.
     """
+    return _jacobian_blocks(_left_jacobian_inverse, v)
+
+
+def _left_jacobian_inverse(v: Any) -> np.ndarray:
     u, theta = _inverse_axis_angle(v, "so3_left_jacobian_inverse")
     return identity_plus_hat_terms(u, -0.5 * theta, _inverse_coefficient(theta))
 
@@ -600,6 +709,10 @@ def so3_right_jacobian_inverse(v: Any) -> np.ndarray:
     ValueError
         If some ``|v| >= 2 pi``.
     """
+    return _jacobian_blocks(_right_jacobian_inverse, v)
+
+
+def _right_jacobian_inverse(v: Any) -> np.ndarray:
     u, theta = _inverse_axis_angle(v, "so3_right_jacobian_inverse")
     return identity_plus_hat_terms(u, 0.5 * theta, _inverse_coefficient(theta))
 
@@ -682,6 +795,10 @@ def quaternion_plus(q: Any, v: Any, frame: str = "body") -> np.ndarray:
     numpy.ndarray, shape (..., 4)
     """
     _check_choice(frame, "frame", FRAMES)
+    return _pair_blocks(lambda a, b: _plus(a, b, frame), q, v, ["q", "v"], (4,), (3,), (4,))
+
+
+def _plus(q: Any, v: Any, frame: str) -> np.ndarray:
     unit = as_quaternions(q, "q")
     vec = as_vectors(v, "v")
     broadcast_batch([unit.shape[:-1], vec.shape[:-1]], ["q", "v"])
@@ -689,6 +806,19 @@ def quaternion_plus(q: Any, v: Any, frame: str = "body") -> np.ndarray:
     if frame == "body":
         return quaternion_multiply(unit, step)
     return quaternion_multiply(step, unit)
+
+
+def _pair_blocks(fn: Any, x: Any, y: Any, names: list[str], core_x: tuple[int, ...],
+                 core_y: tuple[int, ...], core_out: tuple[int, ...]) -> np.ndarray:
+    """``fn(x, y)`` block by block (its normalised copies and products are arrays of
+    the batch size); the errors, and small batches, are those of ``fn`` itself."""
+    try:
+        a = _kernels.prepare(x, names[0], core_x)
+        b = _kernels.prepare(y, names[1], core_y)
+        np.broadcast_shapes(a.shape[: a.ndim - len(core_x)], b.shape[: b.ndim - len(core_y)])
+    except (TypeError, ValueError):
+        return fn(x, y)
+    return blockwise(fn, [a, b], [core_x, core_y], [core_out], names=names)
 
 
 def quaternion_minus(p: Any, q: Any, frame: str = "body") -> np.ndarray:
@@ -710,6 +840,10 @@ def quaternion_minus(p: Any, q: Any, frame: str = "body") -> np.ndarray:
     numpy.ndarray, shape (..., 3)
     """
     _check_choice(frame, "frame", FRAMES)
+    return _pair_blocks(lambda a, b: _minus(a, b, frame), p, q, ["p", "q"], (4,), (4,), (3,))
+
+
+def _minus(p: Any, q: Any, frame: str) -> np.ndarray:
     a = as_quaternions(p, "p")
     b = quaternion_conjugate(as_quaternions(q, "q"))
     broadcast_batch([a.shape[:-1], b.shape[:-1]], ["p", "q"])
