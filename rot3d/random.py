@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import map_rows, scratch
+from rot3d._blocks import BLOCK_ROWS, map_rows, scratch
 from rot3d._checks import (
     as_generator,
     as_size,
@@ -238,7 +238,22 @@ def random_rotations_nd(n: int, size: Any = None, rng: Any = None) -> np.ndarray
     n = check_dimension(n, "n", minimum=1)
     shape = as_size(size)
     gen = as_generator(rng)
-    Z = gen.standard_normal(shape + (n, n))
+    count = prod(shape)
+    rows = max(1, BLOCK_ROWS * 9 // (n * n))
+    if count <= 2 * rows:
+        return _haar_orthogonal(gen.standard_normal(shape + (n, n)), shape)
+    # Block by block (the draws in the same order, so the same matrices): the QR
+    # factors and the sign corrections are several arrays of the batch size.
+    out = np.empty((count, n, n))
+    for start in range(0, count, rows):
+        stop = min(start + rows, count)
+        out[start:stop] = _haar_orthogonal(gen.standard_normal((stop - start, n, n)),
+                                           (stop - start,))
+    return out.reshape(shape + (n, n))
+
+
+def _haar_orthogonal(Z: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """The Haar rotations of :func:`random_rotations_nd` from the normal draws ``Z``."""
     Q, R = np.linalg.qr(Z)
     signs = np.sign(np.diagonal(R, axis1=-2, axis2=-1))
     signs = np.where(signs == 0, 1.0, signs)  # a zero pivot has probability zero
@@ -292,6 +307,8 @@ def _haar_small_angles(max_angle: float, u: np.ndarray) -> np.ndarray:
     e = max_angle
     psi_e = float(_t_minus_sin_over_cube(np.array(e)))
     s = np.cbrt(u)
+    if u.size > 2 * BLOCK_ROWS:
+        return e * _newton_by_blocks(e, psi_e, u.reshape(-1), s.reshape(-1)).reshape(u.shape)
     for _ in range(60):
         t = e * s
         G = s * s * s * _t_minus_sin_over_cube(t) / psi_e - u
@@ -304,6 +321,28 @@ def _haar_small_angles(max_angle: float, u: np.ndarray) -> np.ndarray:
         if converged:
             break
     return e * s
+
+
+def _newton_by_blocks(e: float, psi_e: float, u: np.ndarray, s: np.ndarray) -> np.ndarray:
+    """The iteration of :func:`_haar_small_angles` on the flat ``s`` (updated in place),
+    each step evaluated block by block; it stops when every row has converged, as the
+    whole-array iteration does (so the same bits)."""
+    n = s.size
+    for _ in range(60):
+        converged = True
+        for lo in range(0, n, BLOCK_ROWS):
+            sb, ub = s[lo:lo + BLOCK_ROWS], u[lo:lo + BLOCK_ROWS]
+            t = e * sb
+            G = sb * sb * sb * _t_minus_sin_over_cube(t) / psi_e - ub
+            half = np.sin(0.5 * t) / e
+            dG = 2.0 * half * half / psi_e
+            step = np.where(dG > 0, G / np.where(dG > 0, dG, 1.0), 0.0)
+            s_new = np.clip(sb - step, 0.0, 1.0)
+            converged &= bool(np.all(np.abs(s_new - sb) <= 4e-16 * np.maximum(s_new, 1e-300)))
+            sb[...] = s_new
+        if converged:
+            break
+    return s
 
 
 def random_small_quaternions(
@@ -364,7 +403,14 @@ def random_small_quaternions(
     e = _check_max_angle(max_angle, check_flag(degrees, "degrees"))
     shape = as_size(size)
     gen = as_generator(rng)
-    axis = _unit_gaussian_rows(shape + (3,), gen)
+    count = prod(shape)
+    if count > 2 * BLOCK_ROWS:
+        # normalised in place, and the quaternions assembled block by block below
+        axis, norm = _nonzero_gaussian_rows(shape + (3,), gen)
+        np.divide(axis, norm[..., None], out=axis)
+        del norm
+    else:
+        axis = _unit_gaussian_rows(shape + (3,), gen)
     u = gen.random(shape)
     if method == "ball":
         t = e * np.cbrt(u)
@@ -372,6 +418,15 @@ def random_small_quaternions(
         t = np.zeros(shape)
     else:
         t = _haar_small_angles(e, u)
+    if count > 2 * BLOCK_ROWS:
+        out = np.empty((count, 4))
+        flat_t, flat_axis = t.reshape(-1), axis.reshape(-1, 3)
+        for lo in range(0, count, BLOCK_ROWS):
+            rows = slice(lo, lo + BLOCK_ROWS)
+            half = 0.5 * flat_t[rows]
+            out[rows, 0] = np.cos(half)
+            out[rows, 1:] = np.sin(half)[:, None] * flat_axis[rows] + 0.0
+        return out.reshape(shape + (4,))
     half = 0.5 * t
     vector = np.sin(half)[..., None] * axis + 0.0  # + 0.0 turns -0.0 into 0.0
     return np.concatenate([np.cos(half)[..., None], vector], axis=-1)

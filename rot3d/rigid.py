@@ -41,6 +41,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _kernels
+from rot3d._blocks import blockwise
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
     as_float_array,
@@ -280,6 +281,15 @@ def se3_exp(xi: Any) -> np.ndarray:
     numpy.ndarray, shape (..., 4, 4)
         Homogeneous matrices.
     """
+    try:
+        arr = _kernels.prepare(xi, "xi", (6,))
+    except (TypeError, ValueError):
+        return _se3_exp(xi)  # the errors of the simple path
+    # Block by block: the rotation, the Jacobian and the product are batch-sized.
+    return blockwise(_se3_exp, [arr], [(6,)], [(4, 4)])
+
+
+def _se3_exp(xi: Any) -> np.ndarray:
     twist = as_vectors(xi, "xi", dim=6)
     omega, v = twist[..., :3], twist[..., 3:]
     T = np.zeros(twist.shape[:-1] + (4, 4))
@@ -321,6 +331,17 @@ def se3_log(T: Any, atol: float = ORTHOGONALITY_ATOL) -> np.ndarray:
     ValueError
         As :func:`rot3d.matrix_to_rigid`.
     """
+    try:
+        arr = _kernels.prepare(T, "T", (4, 4))
+        check_tolerance(atol, "atol")
+    except (TypeError, ValueError):
+        return _se3_log(T, atol)  # the errors of the simple path, in its order
+    # Block by block: the checks, the rotation vectors and the Jacobians are
+    # batch-sized; an error in a block is replaced by the one of the whole array.
+    return blockwise(lambda b: _se3_log(b, atol), [arr], [(4, 4)], [(6,)])
+
+
+def _se3_log(T: Any, atol: Any) -> np.ndarray:
     arr, tol = _rigid_matrices(T, atol)
     omega = matrix_to_rotvec(arr[..., :3, :3], atol=tol, validate=False)
     t = arr[..., :3, 3]
