@@ -8,6 +8,7 @@ uses ``assert`` (which ``python -O`` strips).
 
 from __future__ import annotations
 
+from itertools import chain
 from typing import Any
 
 import numpy as np
@@ -47,7 +48,7 @@ def as_complex_array(x: Any, name: str) -> np.ndarray:
     """Return ``x`` as a finite complex128 array (real input is accepted)."""
     reject_array_subclass(x, name)
     arr = np.asarray(x)
-    if arr.dtype.kind == "b":
+    if arr.dtype.kind == "b" or holds_bool(x, arr):
         raise TypeError(f"{name} must be an array of numbers, got a bool array (dtype bool)")
     if arr.dtype.kind not in "iufc":
         raise TypeError(f"{name} must be an array of numbers, got dtype {arr.dtype}")
@@ -302,12 +303,32 @@ def as_real_array(x: Any, name: str) -> np.ndarray:
         raise ValueError(f"{name} must be a rectangular array of numbers: {exc}") from None
     if arr.dtype.kind == "c":
         raise TypeError(f"{name} must be real, got a complex array (dtype {arr.dtype})")
-    if arr.dtype.kind == "b":
+    if arr.dtype.kind == "b" or holds_bool(x, arr):
         raise TypeError(f"{name} must be an array of numbers, got a bool array (dtype bool); "
                         f"convert it explicitly, e.g. {name}.astype(float), if that is meant")
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{name} must be an array of real numbers, got dtype {arr.dtype}")
     return arr.astype(np.float64, copy=False)
+
+
+_BOOL_TYPES = frozenset((bool, np.bool_))
+
+
+def holds_bool(x: Any, arr: np.ndarray) -> bool:
+    """True if ``x``, a (nested) list or tuple that NumPy converted to the numeric array
+    ``arr``, has a bool among its entries: ``np.asarray([True, 0.0])`` is silently
+    ``[1.0, 0.0]``, which a bool array is not. Anything but a list or tuple is False at
+    once (array input pays nothing); a list is scanned by C-level iteration over its
+    ``arr.ndim`` levels, without a Python loop over its entries."""
+    if type(x) is not list and type(x) is not tuple or arr.dtype.kind not in "iufc":
+        return False
+    level: Any = x
+    try:
+        for _ in range(arr.ndim - 1):
+            level = chain.from_iterable(level)
+        return not _BOOL_TYPES.isdisjoint(map(type, level))
+    except TypeError:  # an entry that is not iterable at its level (an array-like)
+        return False
 
 
 def reject_array_subclass(x: Any, name: str) -> None:

@@ -38,6 +38,7 @@ from rot3d._checks import (
     as_rotation_matrices,
     as_square_matrices,
     check_dimension,
+    holds_bool,
     reject_array_subclass,
     safe_norm,
 )
@@ -235,8 +236,8 @@ def bivector_to_rotation(B: Any, atol: float = ANTISYMMETRY_ATOL) -> np.ndarray:
     """
     reject_array_subclass(B, "B")
     arr = np.asarray(B)
-    if arr.dtype.kind == "b":
-        as_real_array(arr, "B")  # raises the TypeError for bool arrays
+    if arr.dtype.kind == "b" or holds_bool(B, arr):
+        as_real_array(B, "B")  # raises the TypeError for bool arrays and lists of bools
     if arr.ndim < 2 or arr.shape[-1] != arr.shape[-2] or arr.dtype.kind not in "biuf":
         return _bivector_exp(arr, atol)  # raises the error of the simple path
     n = arr.shape[-1]

@@ -41,6 +41,7 @@ from rot3d._checks import (
     as_quaternions,
     check_tolerance,
     check_trailing_shape,
+    holds_bool,
     reject_array_subclass,
 )
 
@@ -189,8 +190,8 @@ def _su2_input(U: Any, atol: Any) -> np.ndarray:
     check_tolerance(atol, "atol")
     reject_array_subclass(U, "U")
     arr = np.asarray(U)
-    if arr.dtype.kind == "b":
-        as_complex_array(arr, "U")  # raises the TypeError for bool arrays
+    if arr.dtype.kind == "b" or holds_bool(U, arr):
+        as_complex_array(U, "U")  # raises the TypeError for bool arrays and lists of bools
     if arr.dtype.kind not in "biufc":
         as_complex_array(arr, "U")  # raises the TypeError
     return check_trailing_shape(arr, (2, 2), "U")

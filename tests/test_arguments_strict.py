@@ -228,6 +228,44 @@ def test_numeric_tolerances_still_work(name, x):
     getattr(rot3d, name)(x, 1)
 
 
+def _with_one_bool(good: Any) -> Any:
+    """``good`` as nested lists with its first entry replaced by a bool."""
+    nested = np.asarray(good).tolist()
+    if not isinstance(nested, list):
+        return True  # a scalar argument: a bool
+    row = nested
+    while isinstance(row[0], list):
+        row = row[0]
+    row[0] = bool(row[0])
+    return nested
+
+
+@pytest.mark.parametrize(("name", "arg"), ARRAY_ARGS)
+def test_lists_holding_a_bool_are_rejected(name, arg):
+    # NumPy reads [True, 0.0, ...] as floats; rot3d treats it as the bool array it
+    # partly is (issue 18, item 6)
+    _assert_type_error_naming(name, arg, _with_one_bool(CASES[name][0][arg]), "bool")
+
+
+@pytest.mark.parametrize("bad", [[True, 0.0, 0.0, 1.0], (0.5, 0.5, np.True_, 0.5),
+                                 [[1.0, 0.0, 0.0, 0.0], [0.0, False, 0.0, 1.0]],
+                                 [[[1.0, 0.0, 0.0, 0.0]], [[0.0, 0.0, 0.0, True]]],
+                                 [1, 0, 0, True]])
+def test_mixed_bool_quaternion_lists_rejected(bad):
+    with pytest.raises(TypeError, match="q must be an array of numbers, got a bool array"):
+        rot3d.quaternion_to_matrix(bad)
+    with pytest.raises(TypeError, match="bool"):
+        Quaternion(bad)
+
+
+def test_lists_without_bools_still_work():
+    np.testing.assert_array_equal(rot3d.quaternion_to_matrix([1, 0, 0, 0]), np.eye(3))
+    np.testing.assert_array_equal(rot3d.quaternion_to_matrix([[1.0, 0, 0, 0], (1, 0, 0, 0)]),
+                                  np.stack([np.eye(3)] * 2))
+    np.testing.assert_array_equal(rot3d.quaternion_to_matrix([np.array([1.0, 0, 0, 0])]),
+                                  np.eye(3)[None])
+
+
 @pytest.mark.parametrize("batch", [(), (2,), (40000,)])
 def test_bool_quaternions_rejected_on_every_path(batch):
     q = np.broadcast_to(np.array([True, False, False, True]), batch + (4,))
