@@ -240,9 +240,12 @@ def _chordal_mean(q: np.ndarray, w: np.ndarray | None) -> np.ndarray:
         sq = np.einsum("...i,...i->...", block, block)
         if sq.min() >= _SAFE_SQUARED_MIN and sq.max() <= _SAFE_SQUARED_MAX:
             scale = 1.0 / sq
-        else:  # zero (the error), subnormal or huge quaternions: normalise them first
-            block = normalize_rows(block, "q", what="quaternion")
-            scale = np.ones(sq.shape)
+        else:  # zero (the error), subnormal or huge quaternions: normalise those first
+            # (only those, so that the other rows do not depend on the rest of the batch)
+            safe = (sq >= _SAFE_SQUARED_MIN) & (sq <= _SAFE_SQUARED_MAX)
+            unit = normalize_rows(block, "q", what="quaternion")
+            block = np.where(safe[..., None], block, unit)
+            scale = np.where(safe, 1.0 / np.where(safe, sq, 1.0), 1.0)
         if w is not None:
             scale *= w[..., rows]
         M += np.matmul(np.swapaxes(block, -1, -2), block * scale[..., None])
