@@ -473,6 +473,17 @@ def axis_angle_to_matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3, 3)
     """
+    try:
+        th = as_real_array(angle, "angle")
+        ax = _kernels.prepare(axis, "axis", (3,))
+        np.broadcast_shapes(ax.shape[:-1], th.shape)
+    except (TypeError, ValueError):
+        return _matrix_by_basis(axis, angle)  # the errors of the simple path
+    # Block by block: the bases and the two matrix products are arrays of the batch size.
+    return blockwise(_matrix_by_basis, [ax, th], [(3,), ()], [(3, 3)])
+
+
+def _matrix_by_basis(axis: Any, angle: Any) -> np.ndarray:
     u, theta = _unit_axes(axis, angle)
     v, w = _complement_of_unit(u)
     T = np.stack([u, v, w], axis=-1)
@@ -512,11 +523,15 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         c, p, theta, a, b, t = w[0:3], w[3:13], w[13], w[14], w[15], w[16]
         np.copyto(c, vb.T)
         _sum_of_squares(c, theta, p[1:4])
+        special = None
         if not (theta.min() >= _SAFE_MIN and theta.max() <= _SAFE_MAX):
             if not finite(vb):
                 _fail(lambda: _checks.as_vectors(whole, "v"))
-            np.copyto(out, _rotvec_to_matrix(vb).reshape(m, 9))  # zero or extreme rows
-            return
+            # zero or extreme rows: those rows only to the general code (the others keep
+            # the kernel's bits); here they become the zero vector's harmless numbers
+            special = ~((theta >= _SAFE_MIN) & (theta <= _SAFE_MAX))
+            c[:, special] = 0.0
+            theta[special] = 1.0
         np.sqrt(theta, out=theta)
         rotvec_coefficients(theta, a, b, t)
         bc = p[7:10]  # b x, b y, b z for a moment
@@ -534,6 +549,8 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         np.copyto(p[1], t)
         p[0] = 1.0
         product_into(p.T, _MATRIX_OF_QUATERNION_TERMS, out)
+        if special is not None:
+            out[special] = _rotvec_to_matrix(vb[special]).reshape(-1, 9)
 
     return kernel
 

@@ -240,9 +240,12 @@ def _chordal_mean(q: np.ndarray, w: np.ndarray | None) -> np.ndarray:
         sq = np.einsum("...i,...i->...", block, block)
         if sq.min() >= _SAFE_SQUARED_MIN and sq.max() <= _SAFE_SQUARED_MAX:
             scale = 1.0 / sq
-        else:  # zero (the error), subnormal or huge quaternions: normalise them first
-            block = normalize_rows(block, "q", what="quaternion")
-            scale = np.ones(sq.shape)
+        else:  # zero (the error), subnormal or huge quaternions: normalise those first
+            # (only those, so that the other rows do not depend on the rest of the batch)
+            safe = (sq >= _SAFE_SQUARED_MIN) & (sq <= _SAFE_SQUARED_MAX)
+            unit = normalize_rows(block, "q", what="quaternion")
+            block = np.where(safe[..., None], block, unit)
+            scale = np.where(safe, 1.0 / np.where(safe, sq, 1.0), 1.0)
         if w is not None:
             scale *= w[..., rows]
         M += np.matmul(np.swapaxes(block, -1, -2), block * scale[..., None])
@@ -267,13 +270,20 @@ def _geodesic_mean(q: np.ndarray, w: np.ndarray | None, start: np.ndarray, tol: 
         share = w / np.sum(w, axis=-1, keepdims=True)
     mean = start
     step = np.inf
+    # Each set stops at its own first step below tol, so that a set's mean does not
+    # depend on the other sets of the batch (one set, one answer).
+    active = np.ones(mean.shape[:-1], dtype=bool)
     for _ in range(max_iter):
         residual = quaternion_multiply(quaternion_conjugate(mean)[..., None, :], q)
         rotvecs = quaternion_to_rotvec(residual)  # canonical: the same for q and -q
-        delta = np.matmul(share[..., None, :], rotvecs)[..., 0, :]
-        mean = quaternion_multiply(mean, rotvec_to_quaternion(delta))
-        step = float(np.max(safe_norm(delta))) if delta.size else 0.0
-        if step <= tol:
+        # summed in order along the set (a batched matmul may group the sums by batch)
+        delta = np.add.reduce(share[..., None] * rotvecs, axis=-2)
+        moved = quaternion_multiply(mean, rotvec_to_quaternion(delta))
+        mean = np.where(active[..., None], moved, mean)
+        lengths = safe_norm(delta)
+        step = float(np.max(lengths, where=active, initial=0.0))
+        active &= ~(lengths <= tol)
+        if not active.any():
             return quaternion_canonical(mean)
     raise ValueError(
         f"q: the geodesic mean did not converge: after {max_iter} iterations the last "
@@ -526,8 +536,10 @@ def align_points(
     A, Bp, w = _pairs(a, b, weights)
     n = A.shape[-2]
     share = np.full(A.shape[:-1], 1.0 / n) if w is None else w / np.sum(w, -1, keepdims=True)
-    a_c = np.matmul(share[..., None, :], A)  # the weighted centroids, (..., 1, 3)
-    b_c = np.matmul(share[..., None, :], Bp)
+    # the weighted centroids (..., 1, 3), summed in order along the set (a batched
+    # matmul may round one set differently from a stack of sets)
+    a_c = np.add.reduce(share[..., None] * A, axis=-2, keepdims=True)
+    b_c = np.add.reduce(share[..., None] * Bp, axis=-2, keepdims=True)
     H = _profile(A, Bp, w, a_c, b_c)
     R, q = _best_rotation(H, (
         "a, b and weights give fewer than two distinct points with a positive weight in "

@@ -112,6 +112,7 @@ def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("p", "q")
+@batch_of_one((4,), (4,))
 def quaternion_multiply(p: Any, q: Any) -> np.ndarray:
     """Hamilton product ``p q`` (``i j = k``), broadcasting over leading axes.
 
@@ -1027,8 +1028,17 @@ def multiply_into(out: np.ndarray, pb: np.ndarray, qb: np.ndarray) -> None:
     #   p q = (a1 b1 - a2 conj(b2)) + (a1 b2 + a2 conj(b1)) j.
     # NumPy multiplies complex128 arrays in one vectorised call each: six calls
     # instead of the 28 real operations.
-    a, b, o = _complex_pairs(pb), _complex_pairs(qb), out.view(np.complex128)
     m = out.shape[0]
+    if m == 1:
+        # NumPy runs a one-element complex product by its contiguous loop, which rounds
+        # differently (it fuses a multiply and an add) from the strided loop of longer
+        # blocks; two equal rows take the strided loop, so that one pair gets the bits
+        # of a row of a batch.
+        two = np.empty((2, 4))
+        multiply_into(two, np.repeat(pb, 2, axis=0), np.repeat(qb, 2, axis=0))
+        out[0] = two[0]
+        return
+    a, b, o = _complex_pairs(pb), _complex_pairs(qb), out.view(np.complex128)
     t = np.empty(m, dtype=np.complex128)
     with np.errstate(over="ignore", invalid="ignore"):  # detected by the callers
         np.multiply(a[:, 0], b[:, 0], out=o[:, 0])
@@ -1053,21 +1063,18 @@ def multiply_kernel(p_whole: np.ndarray, q_whole: np.ndarray) -> Callable[..., N
 
 
 def single_multiply(p: Any, q: Any) -> np.ndarray | None:
-    """The Hamilton product of one pair on Python floats. It may differ from a row of
-    :func:`multiply_kernel` in the last bit: NumPy's complex product rounds as no
-    Python-float formula does (it may fuse a multiply and an add)."""
+    """The Hamilton product of one pair by :func:`multiply_into`: NumPy's complex
+    product rounds as no Python-float formula does, and one pair must get the bits of a
+    row of a batch."""
     a = _checks.single_floats(p, 4)
     b = _checks.single_floats(q, 4) if a is not None else None
     if a is None or b is None or not _checks.all_finite(a + b):
         return None
-    pw, px, py, pz = a
-    qw, qx, qy, qz = b
-    return np.array([
-        pw * qw - px * qx - py * qy - pz * qz,
-        pw * qx + px * qw + py * qz - pz * qy,
-        pw * qy - px * qz + py * qw + pz * qx,
-        pw * qz + px * qy - py * qx + pz * qw,
-    ])
+    two = np.empty((2, 4))
+    multiply_into(two, np.array([a, a]), np.array([b, b]))
+    if not _checks.all_finite(two[0].tolist()):
+        return None  # finite input that overflowed: the array path decides
+    return two[0]
 
 
 def rotate_kernel(q_whole: np.ndarray, v_whole: np.ndarray) -> Callable[..., None]:
