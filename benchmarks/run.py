@@ -24,13 +24,16 @@ is timed at N = 1000 as the baseline this project replaces.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import datetime as _dt
 import gc
 import importlib
 import json
 import os
 import platform
+import signal
 import statistics
+import subprocess
 import sys
 import time
 from collections.abc import Callable
@@ -39,17 +42,39 @@ from pathlib import Path
 from typing import Any
 
 _OPENBLAS_VARS = ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE")
+#: set to K by ``--blas-threads K`` before NumPy (and its BLAS) is loaded
+_THREAD_VARS = ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")
+
+
+def _blas_threads_arg(argv: list[str]) -> str | None:
+    """The value of ``--blas-threads`` in ``argv`` (read before argparse runs)."""
+    for i, arg in enumerate(argv):
+        if arg == "--blas-threads" and i + 1 < len(argv):
+            return argv[i + 1]
+        if arg.startswith("--blas-threads="):
+            return arg.split("=", 1)[1]
+    return None
 
 
 def _reexec_without_openblas_overrides() -> list[str]:
     """OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE (set on some machines for old OpenBLAS builds)
-    slow a current NumPy down. Unset both for this benchmark process only."""
-    found = [v for v in _OPENBLAS_VARS if v in os.environ]
-    if found and "--keep-openblas-env" not in sys.argv and not os.environ.get("_ROT3D_BENCH"):
-        env = {k: v for k, v in os.environ.items() if k not in _OPENBLAS_VARS}
+    slow a current NumPy down. Unset both for this benchmark process only. With
+    ``--blas-threads K``, also set OPENBLAS_NUM_THREADS, OMP_NUM_THREADS and
+    MKL_NUM_THREADS to K: the process is re-executed with that environment, so that the
+    BLAS library starts with K threads (the report records the threads it then has)."""
+    if os.environ.get("_ROT3D_BENCH_EXEC"):
+        return [s for s in os.environ.get("_ROT3D_BENCH", "").split(",") if s]
+    found = [] if "--keep-openblas-env" in sys.argv else [
+        v for v in _OPENBLAS_VARS if v in os.environ]
+    threads = _blas_threads_arg(sys.argv)
+    env = {k: v for k, v in os.environ.items() if k not in found}
+    if threads is not None and threads.isdigit() and int(threads) > 0:
+        env.update(dict.fromkeys(_THREAD_VARS, threads))
+    if found or env != dict(os.environ):
         env["_ROT3D_BENCH"] = ",".join(f"{v}={os.environ[v]}" for v in found)
+        env["_ROT3D_BENCH_EXEC"] = "1"
         os.execve(sys.executable, [sys.executable, *sys.argv], env)
-    return [s for s in os.environ.get("_ROT3D_BENCH", "").split(",") if s]
+    return []
 
 
 _UNSET_OPENBLAS = _reexec_without_openblas_overrides()
@@ -96,23 +121,55 @@ class Data:
     rotvec: np.ndarray  # (N, 3)
     points: np.ndarray  # (N, 3)
     t: np.ndarray  # (N,) slerp parameters
+    targets: np.ndarray  # (N, 3): the points rotated by the first rotation, plus noise
+    batch: bool = True  # False: one rotation without a batch axis (N = 1 only)
     extra: dict = field(default_factory=dict)
 
 
-def make_data(n: int, seed: int = 12345) -> Data:
-    """N = 1 is one rotation (shapes (4,), (3, 3), ...: no batch axis), as a user with a
-    single rotation would call; larger N are batches."""
+#: The sizes of the default run: (N, batched). (1, False) is one rotation without a
+#: batch axis (shapes (4,), (3, 3), ...; "N = 1" in the tables), (1, True) a batch of one
+#: (shapes (1, 4), (1, 3, 3), ...; "N = 1 (batch)").
+DEFAULT_SIZES = [(1, False), (1, True), (2, True), (10, True), (100, True), (1000, True),
+                 (10**4, True), (10**6, True)]
+
+
+def parse_sizes(text: str) -> list[tuple[int, bool]]:
+    """``--sizes``: comma-separated N; ``1`` is the single rotation, ``1b`` (or ``1batch``)
+    the batch of one; ``1e4`` etc. are accepted."""
+    sizes = []
+    for token in text.split(","):
+        token = token.strip().lower()
+        if not token:
+            continue
+        if token in ("1b", "1batch", "1(batch)"):
+            sizes.append((1, True))
+            continue
+        n = int(float(token))
+        if n < 1:
+            raise argparse.ArgumentTypeError(f"N must be at least 1, got {token}")
+        sizes.append((n, n > 1))
+    return sizes
+
+
+def make_data(n: int, seed: int = 12345, batch: bool | None = None) -> Data:
+    """N = 1 without ``batch`` is one rotation (shapes (4,), (3, 3), ...: no batch axis),
+    as a user with a single rotation would call; ``batch=True`` and larger N are batches
+    (N = 1: shapes (1, 4), (1, 3, 3), ...)."""
+    batch = n > 1 if batch is None else batch or n > 1
     rng = np.random.default_rng(seed)
-    size = None if n == 1 else n
+    size = n if batch else None
     q = rot3d.random_quaternions(size, rng)
     p = rot3d.random_quaternions(size, rng)
     R = rot3d.quaternion_to_matrix(q)
     euler = rot3d.matrix_to_euler(R, "xyz", extrinsic=True)
+    points = rng.standard_normal(q.shape[:-1] + (3,))
+    targets = rot3d.quaternion_rotate(first(q), points) + 0.01 * rng.standard_normal(
+        points.shape)
     return Data(n=n, q=q, p=p, q_xyzw=np.ascontiguousarray(np.roll(q, -1, axis=-1)),
                 p_xyzw=np.ascontiguousarray(np.roll(p, -1, axis=-1)), R=R, euler=euler,
-                rotvec=rot3d.quaternion_to_rotvec(q),
-                points=rng.standard_normal(q.shape[:-1] + (3,)),
-                t=rng.random(size) if size else float(rng.random()))
+                rotvec=rot3d.quaternion_to_rotvec(q), points=points,
+                t=rng.random(size) if size else float(rng.random()), targets=targets,
+                batch=batch)
 
 
 def each(a: np.ndarray, core: int = 1) -> Any:
@@ -272,7 +329,7 @@ def _operations(mods: dict[str, Any]) -> list[Operation]:
         peer(sp, "scipy",
              lambda d: lambda: Rot.random(_size(d), rng=d.extra["rng"]).as_quat()),
         peer(qn, "quaternionic", lambda d: lambda: qn.array.random(
-            (d.n, 4) if d.n > 1 else (4,), normalize=True),
+            (d.n, 4) if d.batch else (4,), normalize=True),
              "normalised Gaussians, global NumPy generator"),
         peer(pt, "pytransform3d",
              lambda d: lambda: [pr.random_quaternion(d.extra["rng"]) for _ in range(d.n)],
@@ -328,11 +385,87 @@ def _operations(mods: dict[str, Any]) -> list[Operation]:
             for a, b, s in zip(each(d.p), each(d.q), np.atleast_1d(d.t), strict=True)],
             "per-element function", loop=True),
     ], "scipy's Slerp interpolates one key sequence; pairs need p * (p^-1 q)^t")
+    add("euler_to_quat", "x-y-z Euler -> quaternion", (3, 4), [
+        Impl("rot3d",
+             lambda d: lambda: rot3d.euler_to_quaternion(d.euler, "xyz", extrinsic=True)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_euler("xyz", d.euler).as_quat()),
+        peer(pt, "pytransform3d", lambda d: lambda: [
+            pr.quaternion_from_euler(e, 0, 1, 2, extrinsic=True) for e in each(d.euler)],
+            "per-element function", loop=True),
+        peer(t3, "transforms3d",
+             lambda d: lambda: [t3e.euler2quat(a, b, c, "sxyz") for a, b, c in each(d.euler)],
+             loop=True),
+    ])
+    add("quat_to_euler", "quaternion -> x-y-z Euler", (4, 3), [
+        Impl("rot3d",
+             lambda d: lambda: rot3d.quaternion_to_euler(d.q, "xyz", extrinsic=True)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_quat(d.q_xyzw).as_euler("xyz")),
+        peer(pt, "pytransform3d", lambda d: lambda: [
+            pr.euler_from_quaternion(x, 0, 1, 2, extrinsic=True) for x in each(d.q)],
+            "per-element function", loop=True),
+        peer(t3, "transforms3d",
+             lambda d: lambda: [t3e.quat2euler(x, "sxyz") for x in each(d.q)], loop=True),
+    ])
+    add("rotvec_to_quat", "rotation vector -> quaternion", (3, 4), [
+        Impl("rot3d", lambda d: lambda: rot3d.rotvec_to_quaternion(d.rotvec)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_rotvec(d.rotvec).as_quat()),
+        peer(nq, "numpy-quaternion",
+             lambda d: lambda: nq.as_float_array(nq.from_rotation_vector(d.rotvec))),
+        peer(qn, "quaternionic",
+             lambda d: lambda: qn.array.from_rotation_vector(d.rotvec).ndarray),
+        peer(pt, "pytransform3d", lambda d: lambda: [
+            pr.quaternion_from_compact_axis_angle(v) for v in each(d.rotvec)],
+            "per-element function", loop=True),
+    ])
+    add("quat_to_rotvec", "quaternion -> rotation vector", (4, 3), [
+        Impl("rot3d", lambda d: lambda: rot3d.quaternion_to_rotvec(d.q)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_quat(d.q_xyzw).as_rotvec()),
+        peer(nq, "numpy-quaternion",
+             lambda d: lambda: nq.as_rotation_vector(nq.from_float_array(d.q))),
+        peer(qn, "quaternionic", lambda d: lambda: qn.array(d.q).to_rotation_vector),
+        peer(pt, "pytransform3d", lambda d: lambda: [
+            pr.compact_axis_angle_from_quaternion(x) for x in each(d.q)],
+            "per-element function", loop=True),
+    ])
+    add("conjugate", "quaternion conjugate (inverse)", (4, 4), [
+        Impl("rot3d", lambda d: lambda: rot3d.quaternion_conjugate(d.q)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_quat(d.q_xyzw).inv().as_quat(), "inv"),
+        peer(nq, "numpy-quaternion",
+             lambda d: lambda: nq.as_float_array(nq.from_float_array(d.q).conjugate())),
+        peer(qn, "quaternionic", lambda d: lambda: qn.array(d.q).conj().ndarray),
+        peer(pt, "pytransform3d", lambda d: lambda: br.batch_q_conj(d.q)),
+        peer(t3, "transforms3d", lambda d: lambda: [t3q.qconjugate(x) for x in each(d.q)],
+             loop=True),
+    ])
+    add("distance", "angle between N pairs of rotations", (8, 1), [
+        Impl("rot3d", lambda d: lambda: rot3d.quaternion_distance(d.p, d.q)),
+        peer(sp, "scipy", lambda d: lambda: (
+            Rot.from_quat(d.p_xyzw).inv() * Rot.from_quat(d.q_xyzw)).magnitude(),
+            "(p.inv() * q).magnitude()"),
+        peer(nq, "numpy-quaternion", lambda d: lambda: nq.rotation_intrinsic_distance(
+            nq.from_float_array(d.p), nq.from_float_array(d.q))),
+        peer(qn, "quaternionic", lambda d: lambda: qn.distance.rotation.intrinsic(
+            qn.array(d.p), qn.array(d.q))),
+    ])
+    add("mean", "mean of N rotations (one result)", (4, 0), [
+        Impl("rot3d", lambda d: lambda: rot3d.rotation_mean(each(d.q))),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_quat(each(d.q_xyzw)).mean().as_quat()),
+    ], "chordal L2 mean (rot3d's default, scipy's mean); N = 1: a set of one rotation")
+    add("align_vectors", "rotation aligning N vector pairs (one result)", (6, 0), [
+        Impl("rot3d", lambda d: lambda: rot3d.align_vectors(d.targets, d.points)),
+        peer(sp, "scipy", lambda d: lambda: Rot.align_vectors(d.targets, d.points)),
+    ], "Wahba's problem, rotation and residual; N = 1: one pair")
+    add("normalize", "quaternion normalisation", (4, 4), [
+        Impl("rot3d", lambda d: lambda: rot3d.quaternion_normalize(d.q)),
+        peer(sp, "scipy", lambda d: lambda: Rot.from_quat(d.q_xyzw).as_quat(),
+             "from_quat(q).as_quat()"),
+        peer(qn, "quaternionic", lambda d: lambda: qn.array(d.q).normalized.ndarray),
+    ])
     return ops
 
 
 def _size(d: Data) -> int | None:
-    return None if d.n == 1 else d.n
+    return d.n if d.batch else None
 
 
 def _nq_rotate_each(nq: Any, q: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -413,6 +546,82 @@ def bandwidth_floor(n: int, floats: tuple[int, int]) -> Callable[[], Any]:
 # ------------------------------------------------------------------------- running
 
 
+_LOAD_WORKER = r"""
+import os, sys
+parent = int(sys.argv[1])
+import numpy as np
+a = np.random.default_rng(os.getpid()).random(64)
+b = np.empty_like(a)
+while os.getppid() == parent:  # the benchmark is gone: stop (no orphan keeps running)
+    for _ in range(2000):
+        np.sin(a, out=b)
+        np.multiply(b, 0.5, out=b)
+        np.add(a, b, out=b)
+        x = 0.0
+        for i in range(20):
+            x += i * 0.5
+"""
+
+
+def _cpu_seconds(pid: int) -> float | None:
+    """User + system CPU time of a process so far (Linux /proc), or None."""
+    try:
+        fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+        return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
+
+
+@contextlib.contextmanager
+def busy_load(workers: int, record: dict):
+    """``workers`` processes that keep the cores busy (each a tight loop of NumPy calls
+    on 64-element arrays and Python arithmetic, at the benchmark's own priority) while the
+    body runs; stopped (terminate, wait, kill if needed) in a ``finally``, also on
+    KeyboardInterrupt or SIGTERM. Each worker also exits by itself when its parent is
+    gone. ``record`` gets the workers' niceness and the CPU time they used."""
+    env = dict(os.environ, **dict.fromkeys(_THREAD_VARS, "1"))
+    procs: list[subprocess.Popen] = []
+    started = time.perf_counter()
+    try:
+        for _ in range(workers):
+            procs.append(subprocess.Popen(
+                [sys.executable, "-c", _LOAD_WORKER, str(os.getpid())], env=env,
+                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
+                stderr=subprocess.DEVNULL))
+        time.sleep(1.0)  # let them import NumPy and start spinning
+        record["workers"] = workers
+        record["nice"] = [_nice(pr.pid) for pr in procs]
+        record["benchmark_nice"] = _nice(os.getpid())
+        yield
+    finally:
+        used = [_cpu_seconds(pr.pid) for pr in procs]
+        for pr in procs:
+            if pr.poll() is None:
+                pr.terminate()
+        for pr in procs:
+            try:
+                pr.wait(timeout=5)
+            except subprocess.TimeoutExpired:
+                pr.kill()
+                pr.wait()
+        wall = time.perf_counter() - started
+        record["wall_seconds"] = wall
+        if procs and all(u is not None for u in used):
+            record["cpu_seconds"] = sum(used)  # type: ignore[arg-type]
+            record["cores_kept_busy"] = sum(used) / wall  # type: ignore[arg-type]
+
+
+def _nice(pid: int) -> int | None:
+    try:
+        return os.getpriority(os.PRIO_PROCESS, pid)
+    except OSError:
+        return None
+
+
+def _sigterm_to_exit(signum: int, frame: Any) -> None:
+    raise SystemExit(128 + signum)  # runs the finally blocks (stops the busy load)
+
+
 def run(args: argparse.Namespace) -> dict:
     mods = {name: _load(module) for name, module in PEERS.items()}
     versions = {"rot3d": rot3d.__version__, "numpy": np.__version__}
@@ -423,44 +632,66 @@ def run(args: argparse.Namespace) -> dict:
         wanted = set(args.ops.split(","))
         ops = [op for op in ops if op.key in wanted]
     results = []
+    busy: dict = {}
     load_before = os.getloadavg()
     started = time.perf_counter()
-    for n in args.sizes:
-        data = make_data(n)
-        for op in ops:
-            fns: dict[str, Callable[[], Any]] = {}
-            notes = {}
-            skipped = {}
-            for impl in op.impls:
-                if impl.loop and n > args.max_loop_n:
-                    skipped[impl.name] = f"per-element loop, run only for N <= {args.max_loop_n}"
-                    continue
-                data.extra["rng"] = np.random.default_rng(7)
-                fns[impl.name] = impl.make(data)
-                notes[impl.name] = impl.note
-            fns["bandwidth floor"] = bandwidth_floor(n, op.row_floats)
-            repeats = args.repeats if n < 10**5 else args.repeats_large
-            samples = time_round_robin(fns, repeats, args.target)
-            entry = {"op": op.key, "title": op.title, "n": n, "note": op.note,
-                     "times": {k: statistics.median(v) for k, v in samples.items()},
-                     "ratios": {k: paired_ratio(samples["rot3d"], v)
-                                for k, v in samples.items() if k != "rot3d"},
-                     "notes": notes, "skipped": skipped, "repeats": repeats}
-            results.append(entry)
-            _print_entry(entry)
-    baseline = article_baseline(args)
-    load_after = os.getloadavg()
+    with busy_load(os.cpu_count() or 1, busy) if args.busy else contextlib.nullcontext():
+        load_busy = os.getloadavg()
+        for n, batch in args.sizes:
+            data = make_data(n, batch=batch)
+            for op in ops:
+                results.append(measure(op, data, args))
+                _print_entry(results[-1])
+        baseline = article_baseline(args)
+        load_after = os.getloadavg()
     return {
         "date": _dt.datetime.now().isoformat(timespec="seconds"),
         "machine": {"cpu": _cpu_name(), "cores": os.cpu_count(),
                     "python": platform.python_version(), "platform": platform.platform(),
                     "blas": _blas_info()},
-        "load_average": {"before": load_before, "after": load_after},
+        "load_average": {"before": load_before, "after": load_after,
+                         **({"busy_started": load_busy} if args.busy else {})},
         "openblas_env_unset": _UNSET_OPENBLAS,
-        "versions": versions, "sizes": args.sizes, "results": results,
+        "blas_threads": _blas_threads_record(args),
+        "busy": busy or None,
+        "versions": versions, "sizes": [_label(n, b) for n, b in args.sizes],
+        "results": results,
         "article_baseline": baseline, "seconds": time.perf_counter() - started,
         "command": " ".join(["python", "benchmarks/run.py", *sys.argv[1:]]),
     }
+
+
+def measure(op: Operation, data: Data, args: argparse.Namespace) -> dict:
+    """One operation at one size: every implementation and the bandwidth floor, timed
+    round-robin."""
+    n = data.n
+    fns: dict[str, Callable[[], Any]] = {}
+    notes = {}
+    skipped = {}
+    for impl in op.impls:
+        if impl.loop and n > args.max_loop_n:
+            skipped[impl.name] = f"per-element loop, run only for N <= {args.max_loop_n}"
+            continue
+        data.extra["rng"] = np.random.default_rng(7)
+        fns[impl.name] = impl.make(data)
+        notes[impl.name] = impl.note
+    fns["bandwidth floor"] = bandwidth_floor(n, op.row_floats)
+    repeats = args.repeats if n < 10**5 else args.repeats_large
+    samples = time_round_robin(fns, repeats, args.target)
+    return {"op": op.key, "title": op.title, "n": n, "batch": data.batch,
+            "label": _label(n, data.batch), "note": op.note,
+            "times": {k: statistics.median(v) for k, v in samples.items()},
+            "ratios": {k: paired_ratio(samples["rot3d"], v)
+                       for k, v in samples.items() if k != "rot3d"},
+            "notes": notes, "skipped": skipped, "repeats": repeats}
+
+
+def _blas_threads_record(args: argparse.Namespace) -> dict:
+    return {"requested": args.blas_threads,
+            "method": ("environment: OPENBLAS_NUM_THREADS, OMP_NUM_THREADS and "
+                       "MKL_NUM_THREADS set before NumPy was loaded (process re-executed)"
+                       if args.blas_threads else "BLAS default"),
+            "environment": {v: os.environ.get(v) for v in _THREAD_VARS}}
 
 
 def article_baseline(args: argparse.Namespace) -> list[dict]:
@@ -521,6 +752,22 @@ def _n_label(n: int) -> str:
     return f"10^{len(str(n)) - 1}" if n >= 10**4 and str(n).strip("0") == "1" else str(n)
 
 
+def _label(n: int, batch: bool) -> str:
+    """N as the tables show it: "1" is one rotation without a batch axis, "1 (batch)" a
+    batch of one."""
+    return "1 (batch)" if n == 1 and batch else _n_label(n)
+
+
+def _elabel(entry: dict) -> str:
+    """The size label of a result (results of older runs have no "label": N = 1 was the
+    single rotation then)."""
+    return entry.get("label") or _label(entry["n"], entry.get("batch", entry["n"] > 1))
+
+
+def _size_labels(report: dict) -> list[str]:
+    return [s if isinstance(s, str) else _label(s, s > 1) for s in report["sizes"]]
+
+
 def _fastest_peer(entry: dict) -> tuple[str, float] | None:
     peers = {k: v for k, v in entry["times"].items() if k not in ("rot3d", "bandwidth floor")}
     if not peers:
@@ -531,7 +778,7 @@ def _fastest_peer(entry: dict) -> tuple[str, float] | None:
 
 def _print_entry(entry: dict) -> None:
     parts = [f"{k} {_fmt(v)}" for k, v in entry["times"].items()]
-    print(f"{entry['title']:42s} N={_n_label(entry['n']):>5s}: " + ", ".join(parts),
+    print(f"{entry['title']:46s} N={_elabel(entry):>9s}: " + ", ".join(parts),
           flush=True)
 
 
@@ -542,7 +789,7 @@ def summary_rows(report: dict) -> list[list[str]]:
         scipy_ratio = e["ratios"].get("scipy")
         floor = e["times"]["bandwidth floor"]
         rows.append([
-            e["title"], _n_label(e["n"]), _fmt(e["times"]["rot3d"]),
+            e["title"], _elabel(e), _fmt(e["times"]["rot3d"]),
             _fmt(e["times"].get("scipy")),
             f"{scipy_ratio:.2f}" if scipy_ratio is not None else "-",
             f"{fastest[0]} ({_fmt(e['times'][fastest[0]])})" if fastest else "-",
@@ -553,26 +800,29 @@ def summary_rows(report: dict) -> list[list[str]]:
 
 
 def ratio_table(report: dict) -> list[str]:
-    """One row per operation: rot3d/scipy and rot3d/fastest peer for each N, and rot3d
-    over the bandwidth floor at the largest N (the table of the README)."""
-    sizes = [n for n in report["sizes"] if n != 100] or report["sizes"]
-    big = max(report["sizes"])
-    by_op: dict[str, dict[int, dict]] = {}
+    """One row per operation: rot3d/scipy for every N, rot3d/fastest peer for N = 1,
+    10^4 and 10^6 (those measured), and rot3d over the bandwidth floor at the largest N
+    (the table of the README and the book's appendix, which pick its columns by name)."""
+    sizes = _size_labels(report)
+    fastest_sizes = [s for s in sizes if s in ("1", "10^4", "10^6")] or sizes
+    by_op: dict[str, dict[str, dict]] = {}
     for e in report["results"]:
-        by_op.setdefault(e["title"], {})[e["n"]] = e
-    head = (["operation"] + [f"vs scipy, N={_n_label(n)}" for n in sizes]
-            + [f"vs fastest, N={_n_label(n)}" for n in sizes] + [f"x floor, N={_n_label(big)}"])
+        by_op.setdefault(e["title"], {})[_elabel(e)] = e
+    big = max(report["results"], key=lambda e: e["n"]) if report["results"] else None
+    big_label = _elabel(big) if big else "-"
+    head = (["operation"] + [f"vs scipy, N={s}" for s in sizes]
+            + [f"vs fastest, N={s}" for s in fastest_sizes] + [f"x floor, N={big_label}"])
     lines = ["| " + " | ".join(head) + " |", "|" + "|".join("---" for _ in head) + "|"]
     for title, entries in by_op.items():
         cells = [title]
-        for n in sizes:
-            r = entries.get(n, {}).get("ratios", {}).get("scipy")
+        for s in sizes:
+            r = entries.get(s, {}).get("ratios", {}).get("scipy")
             cells.append(f"{r:.2f}" if r is not None else "-")
-        for n in sizes:
-            e = entries.get(n)
+        for s in fastest_sizes:
+            e = entries.get(s)
             f = _fastest_peer(e) if e else None
             cells.append(f"{f[1]:.2f} ({f[0]})" if f else "-")
-        e = entries.get(big)
+        e = entries.get(big_label)
         cells.append(f"{e['times']['rot3d'] / e['times']['bandwidth floor']:.1f}" if e else "-")
         lines.append("| " + " | ".join(cells) + " |")
     return lines
@@ -619,6 +869,11 @@ def markdown(report: dict) -> str:
         f"Command: {report['command']}"
         + (f"; unset for this run only: {', '.join(report['openblas_env_unset'])}"
            if report["openblas_env_unset"] else "") + ".",
+        _blas_text(report),
+        *_busy_text(report),
+        "",
+        "N = 1 is one rotation without a batch axis (shapes (4,), (3, 3), ...); "
+        "N = 1 (batch) is a batch of one (shapes (1, 4), (1, 3, 3), ...).",
         "",
         "Ratios are rot3d time / peer time (below 1: rot3d is faster), paired per round. "
         "Fastest peer: the fastest of scipy, numpy-quaternion, quaternionic, "
@@ -644,7 +899,7 @@ def markdown(report: dict) -> str:
               "| operation | N | " + " | ".join(names) + " |",
               "|" + "|".join("---" for _ in range(len(names) + 2)) + "|"]
     for e in report["results"]:
-        lines.append(f"| {e['title']} | {_n_label(e['n'])} | "
+        lines.append(f"| {e['title']} | {_elabel(e)} | "
                      + " | ".join(_fmt(e["times"].get(k)) for k in names) + " |")
     notes: dict[str, list[str]] = {}
     for e in report["results"]:
@@ -668,17 +923,61 @@ def markdown(report: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _blas_text(report: dict) -> str:
+    blas = report["machine"].get("blas") or []
+    libs = ", ".join(f"{b.get('internal_api')} {b.get('version')} ({b.get('architecture')}), "
+                     f"{b.get('num_threads')} threads" for b in blas) or "not recorded"
+    record = report.get("blas_threads") or {}
+    how = (f"; --blas-threads {record['requested']}: {record['method']}"
+           if record.get("requested") else "; the BLAS library's default thread count")
+    return f"BLAS (threadpoolctl): {libs}{how}."
+
+
+def _busy_text(report: dict) -> list[str]:
+    busy = report.get("busy")
+    if not busy:
+        return []
+    load = report["load_average"].get("busy_started")
+    used = (f"; they used {busy['cpu_seconds']:.0f} CPU-seconds in "
+            f"{busy['wall_seconds']:.0f} s, {busy['cores_kept_busy']:.2f} cores on average"
+            if busy.get("cpu_seconds") is not None else "")
+    return [f"**Busy machine**: during all timings {busy['workers']} load processes "
+            "(tight loops of NumPy calls on 64-element arrays and Python arithmetic, nice "
+            f"{', '.join(str(x) for x in busy.get('nice', []))}; the benchmark's nice "
+            f"{busy.get('benchmark_nice')}) kept the cores busy{used}"
+            + (f"; load average when the timings started: "
+               f"{', '.join(f'{x:.2f}' for x in load)}" if load else "") + "."]
+
+
 def _repeats_text(report: dict) -> str:
     reps = sorted({e["repeats"] for e in report["results"]})
     return " or ".join(str(r) for r in reps) + " rounds"
 
 
+def _default_stem(args: argparse.Namespace) -> str:
+    """results/latest (or quick), with the mode in the name: latest_blas1, latest_busy,
+    latest_blas1_busy, ..., so that a mode never overwrites the default run's files."""
+    stem = "quick" if args.quick else "latest"
+    if args.blas_threads:
+        stem += f"_blas{args.blas_threads}"
+    if args.busy:
+        stem += "_busy"
+    return stem
+
+
+def _write_md(md: str, stem: Path) -> None:
+    """The .md of a run; the default run's latest.md also gets the Part IV tables."""
+    path = stem.with_suffix(".md")
+    path.write_text(with_part_four(md, stem.parent) if stem.name == "latest" else md)
+
+
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--quick", action="store_true",
-                        help="N = 1, 100, 10^4 only and fewer rounds; writes results/quick.*")
-    parser.add_argument("--sizes", type=lambda s: [int(float(x)) for x in s.split(",")],
-                        default=None, help="comma-separated N (default 1,100,1e4,1e6)")
+                        help="N up to 10^4 and fewer rounds; writes results/quick.*")
+    parser.add_argument("--sizes", type=parse_sizes, default=None,
+                        help="comma-separated N; 1 is one rotation, 1b a batch of one "
+                        "(default 1,1b,2,10,100,1000,1e4,1e6)")
     parser.add_argument("--ops", default="", help="comma-separated operation keys")
     parser.add_argument("--repeats", type=int, default=None, help="rounds for N < 10^5")
     parser.add_argument("--repeats-large", type=int, default=None, help="rounds for N >= 10^5")
@@ -686,6 +985,13 @@ def main(argv: list[str] | None = None) -> None:
                         help="seconds per sample (small N are looped to reach it)")
     parser.add_argument("--max-loop-n", type=int, default=10**4,
                         help="largest N for per-element Python loops")
+    parser.add_argument("--blas-threads", type=int, default=None, metavar="K",
+                        help="run with K BLAS threads (OPENBLAS_NUM_THREADS, OMP_NUM_THREADS, "
+                        "MKL_NUM_THREADS; the process re-executes itself); writes "
+                        "results/latest_blasK.*")
+    parser.add_argument("--busy", action="store_true",
+                        help="keep every core busy with load processes while timing; "
+                        "writes results/latest_busy.*")
     parser.add_argument("--out", default=None, help="output stem (default results/latest)")
     parser.add_argument("--no-write", action="store_true", help="print only")
     parser.add_argument("--keep-openblas-env", action="store_true",
@@ -695,27 +1001,29 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.render:
         path = Path(args.render)
-        md = markdown(json.loads(path.read_text()))
-        path.with_suffix(".md").write_text(with_part_four(md, path.parent))
+        _write_md(markdown(json.loads(path.read_text())), path.with_suffix(""))
         print(f"wrote {path.with_suffix('.md')}")
         return
+    if args.blas_threads is not None and args.blas_threads < 1:
+        parser.error("--blas-threads must be at least 1")
     if args.sizes is None:
-        args.sizes = [1, 100, 10**4] if args.quick else [1, 100, 10**4, 10**6]
+        args.sizes = [s for s in DEFAULT_SIZES if not args.quick or s[0] <= 10**4]
     if args.repeats is None:
         args.repeats = 5 if args.quick else 11
     if args.repeats_large is None:
         args.repeats_large = 3 if args.quick else 7
     if args.quick:
         args.target = min(args.target, 0.005)
+    signal.signal(signal.SIGTERM, _sigterm_to_exit)
     report = run(args)
     md = markdown(report)
     print()
     print(md)
     if not args.no_write:
         stem = Path(args.out) if args.out else (
-            Path(__file__).resolve().parent / "results" / ("quick" if args.quick else "latest"))
+            Path(__file__).resolve().parent / "results" / _default_stem(args))
         stem.parent.mkdir(parents=True, exist_ok=True)
-        stem.with_suffix(".md").write_text(with_part_four(md, stem.parent))
+        _write_md(md, stem)
         stem.with_suffix(".json").write_text(json.dumps(report, indent=1))
         print(f"wrote {stem.with_suffix('.md')} and {stem.with_suffix('.json')}")
 
