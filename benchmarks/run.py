@@ -515,8 +515,9 @@ def time_round_robin(fns: dict[str, Callable[[], Any]], repeats: int, target: fl
     """Per-call times of each function, one sample of each per round."""
     numbers = {}
     for name, fn in fns.items():
-        fn()  # warm-up
-        numbers[name] = _calibrate(fn, target)
+        warm_up = _per_call(fn, 1)
+        # a call that lasts a sample already is taken once per sample (large N)
+        numbers[name] = 1 if warm_up >= 2 * target else _calibrate(fn, target)
     samples: dict[str, list[float]] = {name: [] for name in fns}
     gc_was = gc.isenabled()
     gc.disable()
@@ -1011,7 +1012,7 @@ def main(argv: list[str] | None = None) -> None:
     if args.repeats is None:
         args.repeats = 5 if args.quick else 11
     if args.repeats_large is None:
-        args.repeats_large = 3 if args.quick else 7
+        args.repeats_large = 3 if args.quick else 5
     if args.quick:
         args.target = min(args.target, 0.005)
     signal.signal(signal.SIGTERM, _sigterm_to_exit)
