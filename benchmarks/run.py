@@ -4,6 +4,11 @@ Run from the repository root (after ``pip install -r benchmarks/requirements.txt
 
     python benchmarks/run.py            # the full table -> benchmarks/results/latest.{md,json}
     python benchmarks/run.py --quick    # N up to 10^4, fewer repeats -> results/quick.{md,json}
+    python benchmarks/run.py --blas-threads 1   # one BLAS thread -> results/latest_blas1.*
+    python benchmarks/run.py --busy     # every core kept busy -> results/latest_busy.*
+
+N = 1 is one rotation without a batch axis (shapes (4,), (3, 3)); "1 (batch)" the same
+with a batch axis of length one (shapes (1, 4), (1, 3, 3)); then 2, 10, ..., 10^6.
 
 Every implementation is timed in its native layout (scipy: scalar-last quaternions in a
 ``Rotation``; numpy-quaternion and quaternionic: their quaternion arrays; the others:
