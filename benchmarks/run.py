@@ -625,6 +625,7 @@ def _nice(pid: int) -> int | None:
 
 
 def _sigterm_to_exit(signum: int, frame: Any) -> None:
+    print(f"run.py: stopped by signal {signum}", file=sys.stderr, flush=True)
     raise SystemExit(128 + signum)  # runs the finally blocks (stops the busy load)
 
 
