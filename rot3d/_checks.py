@@ -63,6 +63,9 @@ def broadcast_batch(shapes: Any, names: Any) -> tuple[int, ...]:
     if they do not broadcast, a ValueError that names every argument with its batch
     shape (NumPy's own message numbers them ``arg 0``, ``arg 1``)."""
     shapes = [tuple(s) for s in shapes]
+    distinct = {s for s in shapes if s}
+    if len(distinct) <= 1:  # equal shapes and unbatched ones, without NumPy's 4 us
+        return distinct.pop() if distinct else ()
     try:
         return np.broadcast_shapes(*shapes)
     except ValueError:

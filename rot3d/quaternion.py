@@ -187,6 +187,7 @@ def finite_norm(q: np.ndarray, name: str) -> np.ndarray:
 
 
 @keeps_float32("q")
+@batch_of_one((4,))
 def quaternion_normalize(q: Any) -> np.ndarray:
     """Unit quaternions ``q / |q|``.
 
@@ -203,6 +204,9 @@ def quaternion_normalize(q: Any) -> np.ndarray:
     ValueError
         For a zero quaternion, NaN or infinity, or a wrong shape.
     """
+    single = single_unit_quaternion(q)  # the bits of as_quaternions in its plain range
+    if single is not None:
+        return np.array(single)
     return as_quaternions(q, "q")
 
 
@@ -285,11 +289,11 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
         return single
     quat = _kernels.prepare(q, "q", (4,))
     vec = _kernels.prepare(v, "v", (3,))
-    broadcast_batch([quat.shape[:-1], vec.shape[:-1]], ["q", "v"])
+    batch = broadcast_batch([quat.shape[:-1], vec.shape[:-1]], ["q", "v"])
     if quat.size == 4 and vec.size > 3:
         # One rotation of many vectors: its matrix once, then one BLAS product.
         R = quaternion_to_matrix(quat.reshape(4))
-        shape = np.broadcast_shapes(quat.shape[:-1], vec.shape[:-1]) + (3,)
+        shape = batch + (3,)
         out, ok = rotate_by_matrix(vec.reshape(-1, 3), R)
         if not ok:
             as_vectors(vec, "v")  # raises the simple path's error (else: an overflow)
@@ -561,6 +565,7 @@ def _rotvec_to_quaternion(v: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
+@batch_of_one((4,))
 def quaternion_to_rotvec(q: Any) -> np.ndarray:
     """Rotation vectors ``angle * axis`` of quaternions, ``|v|`` in ``[0, pi]``.
 
@@ -575,6 +580,14 @@ def quaternion_to_rotvec(q: Any) -> np.ndarray:
     -------
     numpy.ndarray, shape (..., 3)
     """
+    single = single_unit_quaternion(q)
+    if single is not None:
+        w, x, y, z = single
+        if w < 0 or (w == 0 and canonical_flip(w, x, y, z)):
+            w, x, y, z = -w, -x, -y, -z  # the kernel's product with -1
+        rotvec = single_unit_canonical_to_rotvec(np.array([w, x, y, z]))
+        if rotvec is not None:
+            return rotvec
     arr = _kernels.prepare(q, "q", (4,))
     return map_rows(to_rotvec_kernel(arr, "q"), [arr], [(4,)], (3,))
 
@@ -1038,17 +1051,22 @@ def multiply_into(out: np.ndarray, pb: np.ndarray, qb: np.ndarray) -> None:
         multiply_into(two, np.repeat(pb, 2, axis=0), np.repeat(qb, 2, axis=0))
         out[0] = two[0]
         return
-    a, b, o = _complex_pairs(pb), _complex_pairs(qb), out.view(np.complex128)
-    t = np.empty(m, dtype=np.complex128)
     with np.errstate(over="ignore", invalid="ignore"):  # detected by the callers
-        np.multiply(a[:, 0], b[:, 0], out=o[:, 0])
-        np.conjugate(b[:, 1], out=t)
-        np.multiply(a[:, 1], t, out=t)
-        np.subtract(o[:, 0], t, out=o[:, 0])
-        np.multiply(a[:, 0], b[:, 1], out=o[:, 1])
-        np.conjugate(b[:, 0], out=t)
-        np.multiply(a[:, 1], t, out=t)
-        np.add(o[:, 1], t, out=o[:, 1])
+        _cayley_dickson(out, pb, qb)
+
+
+def _cayley_dickson(out: np.ndarray, pb: np.ndarray, qb: np.ndarray) -> None:
+    """The eight complex calls of :func:`multiply_into` (``m >= 2`` rows)."""
+    a, b, o = _complex_pairs(pb), _complex_pairs(qb), out.view(np.complex128)
+    t = np.empty(out.shape[0], dtype=np.complex128)
+    np.multiply(a[:, 0], b[:, 0], out=o[:, 0])
+    np.conjugate(b[:, 1], out=t)
+    np.multiply(a[:, 1], t, out=t)
+    np.subtract(o[:, 0], t, out=o[:, 0])
+    np.multiply(a[:, 0], b[:, 1], out=o[:, 1])
+    np.conjugate(b[:, 0], out=t)
+    np.multiply(a[:, 1], t, out=t)
+    np.add(o[:, 1], t, out=o[:, 1])
 
 
 def multiply_kernel(p_whole: np.ndarray, q_whole: np.ndarray) -> Callable[..., None]:
@@ -1071,7 +1089,11 @@ def single_multiply(p: Any, q: Any) -> np.ndarray | None:
     if a is None or b is None or not _checks.all_finite(a + b):
         return None
     two = np.empty((2, 4))
-    multiply_into(two, np.array([a, a]), np.array([b, b]))
+    pair = np.array([a, a, b, b])
+    if max(map(abs, a)) * max(map(abs, b)) < 1e300:  # no overflow: no errstate needed
+        _cayley_dickson(two, pair[0:2], pair[2:4])
+        return two[0]
+    multiply_into(two, pair[0:2], pair[2:4])
     if not _checks.all_finite(two[0].tolist()):
         return None  # finite input that overflowed: the array path decides
     return two[0]
