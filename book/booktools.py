@@ -549,13 +549,9 @@ def benchmark_blocks(path: Any, stop: str = "## Part IV") -> list[Any]:
 
     blocks: list[Any] = []
     table: list[list[str]] = []
-    text = Path(path).read_text(encoding="utf-8")
-    for line in [*text.splitlines(), ""]:
-        if line.startswith(stop):
-            line = ""
-            stopped = True
-        else:
-            stopped = False
+    lines = Path(path).read_text(encoding="utf-8").splitlines()
+    ends = [i for i, line in enumerate(lines) if line.startswith(stop)]
+    for line in [*lines[: ends[0] if ends else None], ""]:
         if line.startswith("|"):
             cells = [c.strip().replace("\\|", "|") for c in
                      re.split(r"(?<!\\)\|", line.strip().strip("|"))]
@@ -565,8 +561,6 @@ def benchmark_blocks(path: Any, stop: str = "## Part IV") -> list[Any]:
         if table:
             blocks.append((table[0], table[1:]))
             table = []
-        if stopped:
-            break
         if line.strip():
             blocks.append(line.strip().lstrip("#").strip())
     return blocks

@@ -47,7 +47,9 @@ _SAFE_MAX = _checks._SAFE_SQUARED_MAX
 #: Rows up to which a kernel may trade its branch-free per-row form (many NumPy calls on
 #: rows of scratch memory, fastest for large blocks) for fewer, wider calls (gathers and
 #: argmax, which branch per element but cost one call each); both give the same bits.
-#: Where the block machinery's per-call cost dominates, a call costs about 1 us.
+#: Measured on the AMD EPYC of the benchmark files (us, small form / per-row form):
+#: rotation check 18 / 35 at 100 rows, 26 / 42 at 512, 71 / 61 at 2048; Markley's row
+#: selection 8 / 31, 23 / 36, 74 / 50.
 SMALL_BLOCK = 512
 
 

@@ -583,7 +583,7 @@ def quaternion_to_rotvec(q: Any) -> np.ndarray:
     single = single_unit_quaternion(q)
     if single is not None:
         w, x, y, z = single
-        if w < 0 or (w == 0 and canonical_flip(w, x, y, z)):
+        if canonical_flip(w, x, y, z):
             w, x, y, z = -w, -x, -y, -z  # the kernel's product with -1
         rotvec = single_unit_canonical_to_rotvec(np.array([w, x, y, z]))
         if rotvec is not None:
