@@ -8,6 +8,7 @@ uses ``assert`` (which ``python -O`` strips).
 
 from __future__ import annotations
 
+import math
 from itertools import chain
 from typing import Any
 
@@ -455,6 +456,20 @@ def single_matrix_floats(x: Any) -> list[float] | None:
             return None
         entries.extend(values)
     return entries
+
+
+def single_unit_vector(x: Any) -> list[float] | None:
+    """``x / |x|`` of a single 3-vector (see :func:`single_floats`) on Python floats, with
+    the operations of :func:`unit_rows` in its plain range (the squared norm in
+    ``[_SAFE_SQUARED_MIN, _SAFE_SQUARED_MAX]``), else None."""
+    v = single_floats(x, 3)
+    if v is None:
+        return None
+    sq = v[0] * v[0] + v[1] * v[1] + v[2] * v[2]
+    if not _SAFE_SQUARED_MIN <= sq <= _SAFE_SQUARED_MAX:  # also False for NaN
+        return None
+    norm = math.sqrt(sq)
+    return [v[0] / norm, v[1] / norm, v[2] / norm]
 
 
 def all_finite(values: list[float]) -> bool:

@@ -29,6 +29,7 @@ best proper rotation (``det R = +1``), never a reflection.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -44,6 +45,8 @@ from rot3d._checks import (
     check_tolerance,
     normalize_rows,
     safe_norm,
+    single_unit_vector,
+    unit_rows,
 )
 from rot3d.axis_angle import orthonormal_complement
 from rot3d.matrix import nearest_rotation_matrix
@@ -56,6 +59,8 @@ from rot3d.quaternion import (
     quaternion_to_matrix,
     quaternion_to_rotvec,
     rotvec_to_quaternion,
+    single_canonical,
+    single_to_matrix,
 )
 
 __all__ = ["rotation_mean", "align_vectors", "align_points"]
@@ -345,17 +350,21 @@ def _profile(a: np.ndarray, b: np.ndarray, w: np.ndarray | None,
     return B
 
 
+def _check_finite_profile(B: np.ndarray) -> None:
+    if not np.isfinite(B).all():
+        raise ValueError(
+            "a, b and weights give B = sum w a b^T with entries that overflow float64: "
+            "rescale the vectors (their lengths act as weights) or the weights"
+        )
+
+
 def _best_rotation(B: np.ndarray, zero_message: str) -> tuple[np.ndarray, np.ndarray]:
     """The rotation ``R`` maximising ``tr(R^T B)``, as a matrix and a canonical
     quaternion, for every ``(..., 3, 3)`` matrix ``B``: the nearest rotation to ``B``
     (Kabsch's SVD with the determinant correction), or, where ``B`` has rank one, the
     shortest arc from its right to its left singular vector. ``zero_message`` is the
     error for a zero ``B``."""
-    if not np.isfinite(B).all():
-        raise ValueError(
-            "a, b and weights give B = sum w a b^T with entries that overflow float64: "
-            "rescale the vectors (their lengths act as weights) or the weights"
-        )
+    _check_finite_profile(B)
     s = np.linalg.svd(B, compute_uv=False)
     if np.any(s[..., 0] == 0):
         raise ValueError(zero_message)
@@ -370,6 +379,53 @@ def _best_rotation(B: np.ndarray, zero_message: str) -> tuple[np.ndarray, np.nda
     return R, q
 
 
+def _one_pair_rotation(B: np.ndarray, a: np.ndarray, b: np.ndarray, zero_message: str
+                       ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`_best_rotation` for sets of one pair ``a``, ``b`` (``(..., 3)`` each) with
+    profiles ``B = w a b^T``: the rank is one, and the singular vectors are the
+    directions of ``a`` and ``b``, so the shortest arc from ``b / |b|`` to ``a / |a|``
+    is found without an SVD (and from the exact directions)."""
+    _check_finite_profile(B)
+    if (B == 0).all(axis=(-2, -1)).any():
+        raise ValueError(zero_message)
+    batch = a.shape[:-1]
+    u = unit_rows(a.reshape(-1, 3))[0]
+    v = unit_rows(b.reshape(-1, 3))[0]
+    q = _shortest_arc(u, v)
+    return quaternion_to_matrix(q).reshape(batch + (3, 3)), q.reshape(batch + (4,))
+
+
+def _single_pair_rotation(a: Any, b: Any
+                          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+    """``(R, q, A, B)`` for one pair of vectors ``a``, ``b`` of shape ``(3,)`` or
+    ``(1, 3)``: :func:`_one_pair_rotation` with the operations of
+    :func:`_shortest_arc` on Python floats (the bits of a set in a batch), and the pair
+    as ``(1, 3)`` arrays; None outside the plain range, for parallel or opposite
+    directions and for any other input (the array path then decides)."""
+    a, b = (x[0] if type(x) is np.ndarray and x.shape == (1, 3) else x for x in (a, b))
+    u, v = single_unit_vector(a), single_unit_vector(b)
+    if u is None or v is None:
+        return None
+    diff = [u[0] - v[0], u[1] - v[1], u[2] - v[2]]
+    total = [u[0] + v[0], u[1] + v[1], u[2] + v[2]]
+    w = diff if u[0] * v[0] + u[1] * v[1] + u[2] * v[2] >= 0 else total
+    # np.cross's operations
+    axis = [v[1] * w[2] - v[2] * w[1], v[2] * w[0] - v[0] * w[2], v[0] * w[1] - v[1] * w[0]]
+    sq_diff, sq_total = (x[0] * x[0] + x[1] * x[1] + x[2] * x[2] for x in (diff, total))
+    if min(sq_diff, sq_total) < _SAFE_SQUARED_MIN:
+        return None  # safe_norm rescales there, or the directions are (nearly) parallel
+    unit = single_unit_vector(axis)
+    if unit is None:
+        return None
+    half = 0.5 * (2.0 * float(np.arctan2(math.sqrt(sq_diff), math.sqrt(sq_total))))
+    c, s = float(np.cos(half)), float(np.sin(half))
+    q = single_canonical([c, s * unit[0], s * unit[1], s * unit[2]])
+    R = single_to_matrix(q) if q is not None else None
+    if q is None or R is None:
+        return None
+    return R, q, np.array([a], dtype=float), np.array([b], dtype=float)
+
+
 def _shortest_arc(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Canonical quaternions of the smallest rotations taking unit ``v`` to unit ``u``,
     ``(m, 3)`` each: about ``v x u`` by the angle between them; for ``v = -u`` the half
@@ -382,14 +438,17 @@ def _shortest_arc(u: np.ndarray, v: np.ndarray) -> np.ndarray:
     ``v``. The angle is ``2 atan2(|u - v|, |u + v|)``, accurate at every angle."""
     diff = u - v
     total = u + v
-    near = np.einsum("...i,...i->...", u, v) >= 0
+    # the dot product summed left to right, as _single_pair_rotation does
+    near = u[..., 0] * v[..., 0] + u[..., 1] * v[..., 1] + u[..., 2] * v[..., 2] >= 0
     axis = np.cross(v, np.where(near[..., None], diff, total))
     angle = 2.0 * np.arctan2(safe_norm(diff), safe_norm(total))
     opposite = safe_norm(axis) == 0
     if np.any(opposite):
         perpendicular = orthonormal_complement(v[opposite])[1]
         axis[opposite] = np.where((~near[opposite])[:, None], perpendicular, 0.0)
-    return quaternion_canonical(axis_angle_to_quaternion(axis, angle))
+    q = axis_angle_to_quaternion(axis, angle)
+    q[opposite & ~near, 0] = 0.0  # the exact half turn: cos(pi / 2) rounds to 6e-17
+    return quaternion_canonical(q)
 
 
 def _rssd(a: np.ndarray, b: np.ndarray, w: np.ndarray | None, R: np.ndarray,
@@ -476,10 +535,19 @@ def align_vectors(a: Any, b: Any, weights: Any = None) -> tuple[np.ndarray, np.n
         bad weights (negative, non-finite, of a shape that does not fit, all zero in a
         set), or ``B = 0``.
     """
+    if weights is None:
+        single = _single_pair_rotation(a, b)
+        if single is not None:
+            R, q, A1, B1 = single
+            return q, _rssd(A1, B1, None, R)
     A, Bv, w = _pairs(a, b, weights)
-    R, q = _best_rotation(_profile(A, Bv, w), (
-        "a, b and weights give B = sum w a b^T = 0 in some set (no pair of non-zero "
-        "vectors with a positive weight): the rotation is undetermined"))
+    message = ("a, b and weights give B = sum w a b^T = 0 in some set (no pair of non-zero "
+               "vectors with a positive weight): the rotation is undetermined")
+    B = _profile(A, Bv, w)
+    if A.shape[-2] == 1:
+        R, q = _one_pair_rotation(B, A[..., 0, :], Bv[..., 0, :], message)
+    else:
+        R, q = _best_rotation(B, message)
     return q, _rssd(A, Bv, w, R)
 
 

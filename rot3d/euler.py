@@ -45,11 +45,10 @@ from rot3d._checks import (
     check_trailing_shape,
 )
 from rot3d._dtypes import keeps_float32
-from rot3d.matrix import rotation_matrix_x, rotation_matrix_y, rotation_matrix_z
 from rot3d.quaternion import (
+    canonical_columns_into,
     matrix_to_quaternion,
-    quaternion_canonical,
-    quaternion_multiply,
+    single_canonical,
     single_unit_quaternion,
 )
 
@@ -145,18 +144,6 @@ def _as_euler_angles(angles: Any) -> np.ndarray:
     return check_trailing_shape(as_float_array(angles, "angles"), (3,), "angles")
 
 
-def _elementary_quaternion(axis: str, angle: np.ndarray) -> np.ndarray:
-    """Quaternion of the rotation by ``angle`` about the coordinate axis ``axis``."""
-    q = np.zeros((*angle.shape, 4))
-    half = 0.5 * angle
-    q[..., 0] = np.cos(half)
-    q[..., _COMPONENT[axis]] = np.sin(half)
-    return q
-
-
-_ELEMENTARY_MATRIX = {"x": rotation_matrix_x, "y": rotation_matrix_y, "z": rotation_matrix_z}
-
-
 @_requires_extrinsic
 @keeps_float32("angles")
 @batch_of_one((3,))
@@ -206,7 +193,7 @@ def euler_to_matrix(
     single = _kernels.single_floats_finite(angles, 3)
     if single is not None:
         cos_sin = [(float(np.cos(a)), float(np.sin(a))) for a in single]
-        return np.array(_euler_matrix_entries(seq, extrinsic, cos_sin)).reshape(3, 3)
+        return np.array(_euler_entries("matrix", seq, extrinsic, cos_sin)).reshape(3, 3)
     arr = _kernels.prepare(angles, "angles", (3,))
 
     def kernel(out: np.ndarray, block: np.ndarray) -> None:
@@ -214,7 +201,7 @@ def euler_to_matrix(
             _as_euler_angles(arr)  # raises the simple path's error
         cols = columns(block)
         cos_sin = [(np.cos(a), np.sin(a)) for a in cols]
-        entries = _euler_matrix_entries(seq, extrinsic, cos_sin)
+        entries = _euler_entries("matrix", seq, extrinsic, cos_sin)
         o = np.empty((9, out.shape[0]))
         for row, entry in zip(o, entries, strict=True):
             row[...] = entry
@@ -273,6 +260,58 @@ def _euler_matrix_structure(seq: str, extrinsic: bool, cos_sin: list[tuple[Any, 
     return [0.0 if e is _ZERO else 1.0 if e is _ONE else e for row in M for e in row]
 
 
+def _elementary_quaternion_entries(axis: str, c: Any, s: Any) -> list[Any]:
+    """``cos(t/2) + sin(t/2) e_axis`` as a list ``[w, x, y, z]`` with structural
+    zeros, from ``c = cos(t/2)`` and ``s = sin(t/2)``."""
+    q: list[Any] = [c, _ZERO, _ZERO, _ZERO]
+    q[_COMPONENT[axis]] = s
+    return q
+
+
+# The Hamilton product p q as, for each component of the result, the signed products
+# p[i] q[j] summed in this order.
+_HAMILTON = (
+    ((1, 0, 0), (-1, 1, 1), (-1, 2, 2), (-1, 3, 3)),
+    ((1, 0, 1), (1, 1, 0), (1, 2, 3), (-1, 3, 2)),
+    ((1, 0, 2), (-1, 1, 3), (1, 2, 0), (1, 3, 1)),
+    ((1, 0, 3), (1, 1, 2), (-1, 2, 1), (1, 3, 0)),
+)
+
+
+def _sparse_hamilton(p: list[Any], q: list[Any]) -> list[Any]:
+    """The Hamilton product ``p q`` skipping the structural zeros (floats or arrays)."""
+    out: list[Any] = []
+    for terms in _HAMILTON:
+        total: Any = _ZERO
+        for sign, i, j in terms:
+            if p[i] is _ZERO or q[j] is _ZERO:
+                continue
+            term = p[i] * q[j]
+            if total is _ZERO:
+                total = term if sign > 0 else -term
+            else:
+                total = total + term if sign > 0 else total - term
+        out.append(total)
+    return out
+
+
+def _euler_quaternion_structure(seq: str, extrinsic: bool, cos_sin: list[tuple[Any, Any]]
+                                ) -> list[Any]:
+    """``[w, x, y, z]`` of the Euler rotation from the cosines and sines of the three
+    half angles, by the sparse products of the elementary quaternions (in the order of
+    the matrices of :func:`_euler_matrix_structure`)."""
+    first, second, third = (_elementary_quaternion_entries(seq[k], *cos_sin[k])
+                            for k in range(3))
+    if extrinsic:
+        q = _sparse_hamilton(third, _sparse_hamilton(second, first))
+    else:
+        q = _sparse_hamilton(first, _sparse_hamilton(second, third))
+    return [0.0 if e is _ZERO else e for e in q]
+
+
+_STRUCTURES = {"matrix": _euler_matrix_structure, "quaternion": _euler_quaternion_structure}
+
+
 class _Traced:
     """A value that records the arithmetic done with it, as binary operations on slots
     of a value list (slots 0-5: the inputs; constants get slots of their own)."""
@@ -300,6 +339,9 @@ class _Traced:
     def __add__(self, other: Any) -> _Traced:
         return self._record(operator.add, self, other)
 
+    def __sub__(self, other: Any) -> _Traced:
+        return self._record(operator.sub, self, other)
+
     def __radd__(self, other: Any) -> _Traced:
         return self._record(operator.add, other, self)
 
@@ -308,14 +350,15 @@ class _Traced:
 
 
 @functools.cache
-def _euler_matrix_program(seq: str, extrinsic: bool) -> tuple[tuple, tuple, tuple]:
-    """The operations of :func:`_euler_matrix_structure` for one sequence, recorded
-    once: ``(steps, constants, outputs)``; inputs ``c0, s0, c1, s1, c2, s2``."""
+def _euler_program(kind: str, seq: str, extrinsic: bool) -> tuple[tuple, tuple, tuple]:
+    """The operations of the ``kind`` (``"matrix"`` or ``"quaternion"``) structure
+    function for one sequence, recorded once: ``(steps, constants, outputs)``; inputs
+    ``c0, s0, c1, s1, c2, s2``."""
     program: dict = {"steps": [], "constants": []}
     inputs = [_Traced(program, k) for k in range(6)]
-    entries = _euler_matrix_structure(seq, extrinsic, [(inputs[0], inputs[1]),
-                                                       (inputs[2], inputs[3]),
-                                                       (inputs[4], inputs[5])])
+    entries = _STRUCTURES[kind](seq, extrinsic, [(inputs[0], inputs[1]),
+                                                 (inputs[2], inputs[3]),
+                                                 (inputs[4], inputs[5])])
     outputs = [e.index if isinstance(e, _Traced) else inputs[0]._slot(e) for e in entries]
     n_steps, n_const = len(program["steps"]), len(program["constants"])
 
@@ -327,11 +370,11 @@ def _euler_matrix_program(seq: str, extrinsic: bool) -> tuple[tuple, tuple, tupl
     return steps, constants, tuple(place(s) for s in outputs)
 
 
-def _euler_matrix_entries(seq: str, extrinsic: bool, cos_sin: list[tuple[Any, Any]]
-                          ) -> list[Any]:
-    """:func:`_euler_matrix_structure` replayed from its recorded operations (the same
-    operations in the same order, without re-deriving the sparse products)."""
-    steps, constants, outputs = _euler_matrix_program(seq, extrinsic)
+def _euler_entries(kind: str, seq: str, extrinsic: bool, cos_sin: list[tuple[Any, Any]]
+                   ) -> list[Any]:
+    """The ``kind`` structure replayed from its recorded operations (the same operations
+    in the same order, without re-deriving the sparse products)."""
+    steps, constants, outputs = _euler_program(kind, seq, extrinsic)
     values = [v for pair in cos_sin for v in pair]
     values.extend([None] * len(steps))
     values.extend(constants)
@@ -388,18 +431,24 @@ def euler_to_quaternion(
     seq = _check_sequence(seq)
     extrinsic = _check_extrinsic(extrinsic)
     angles = angles_in_radians(angles, "angles", degrees)
+    single = _kernels.single_floats_finite(angles, 3)
+    if single is not None:
+        cos_sin = [(float(np.cos(h)), float(np.sin(h))) for h in (0.5 * a for a in single)]
+        unit = single_canonical(_euler_entries("quaternion", seq, extrinsic, cos_sin))
+        if unit is not None:  # always: the product of unit quaternions has norm ~1
+            return unit
     arr = _kernels.prepare(angles, "angles", (3,))
-    return blockwise(lambda a: _euler_to_quaternion(a, seq, extrinsic), [arr], [(3,)], [(4,)])
 
+    def kernel(out: np.ndarray, block: np.ndarray) -> None:
+        if not _kernels.finite(block):
+            _as_euler_angles(arr)  # raises the simple path's error
+        half = np.multiply(0.5, columns(block))
+        cos, sin = np.cos(half), np.sin(half)
+        entries = _euler_entries("quaternion", seq, extrinsic,
+                                 [(cos[k], sin[k]) for k in range(3)])
+        canonical_columns_into(out, np.array(entries))
 
-def _euler_to_quaternion(angles: np.ndarray, seq: str, extrinsic: bool) -> np.ndarray:
-    angles = _as_euler_angles(angles)
-    first, second, third = (_elementary_quaternion(seq[k], angles[..., k]) for k in range(3))
-    if extrinsic:
-        q = quaternion_multiply(third, quaternion_multiply(second, first))
-    else:
-        q = quaternion_multiply(first, quaternion_multiply(second, third))
-    return quaternion_canonical(q)
+    return map_rows(kernel, [arr], [(3,)], (4,))
 
 
 def _wrap_to_pi(angle: Any) -> Any:

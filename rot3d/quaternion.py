@@ -303,6 +303,7 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
 
 
 @keeps_float32("p", "q")
+@batch_of_one((4,), (4,))
 def quaternion_distance(p: Any, q: Any, *, degrees: bool = False) -> np.ndarray:
     """Angle of the rotation ``p^-1 q`` taking ``p`` to ``q``: the geodesic distance on
     SO(3), in ``[0, pi]`` (the same for ``q`` and ``-q``).
@@ -322,6 +323,9 @@ def quaternion_distance(p: Any, q: Any, *, degrees: bool = False) -> np.ndarray:
         In ``[0, pi]`` (``[0, 180]`` with ``degrees=True``).
     """
     degrees = check_flag(degrees, "degrees")
+    angle = single_distance(p, q)
+    if angle is not None:
+        return np.rad2deg(angle) if degrees else angle
     a = _kernels.prepare(p, "p", (4,))
     b = _kernels.prepare(q, "q", (4,))
     angle = blockwise(_distance, [a, b], [(4,), (4,)], [()], names=["p", "q"])
@@ -332,17 +336,39 @@ def _distance(p: np.ndarray, q: np.ndarray) -> np.ndarray:
     a = as_quaternions(p, "p")
     b = as_quaternions(q, "q")
     broadcast_batch([a.shape[:-1], b.shape[:-1]], ["p", "q"])
-    # p* q = [pw qw + pv.qv, (pw qv - qw pv) - pv x qv], grouped so that swapping p and
-    # q negates the vector part exactly (the distance is symmetric bit for bit) and that
-    # it is exactly zero for p == q (each difference is of two equal products).
-    pw, px, py, pz = a[..., 0], a[..., 1], a[..., 2], a[..., 3]
-    qw, qx, qy, qz = b[..., 0], b[..., 1], b[..., 2], b[..., 3]
-    cos_half = pw * qw + px * qx + py * qy + pz * qz
-    vec = np.empty(np.broadcast_shapes(a.shape, b.shape)[:-1] + (3,))
-    vec[..., 0] = (pw * qx - qw * px) - (py * qz - pz * qy)
-    vec[..., 1] = (pw * qy - qw * py) - (pz * qx - px * qz)
-    vec[..., 2] = (pw * qz - qw * pz) - (px * qy - py * qx)
-    return 2.0 * np.arctan2(safe_norm(vec), np.abs(cos_half))
+    cos_half, *vec = _relative_parts(a[..., 0], a[..., 1], a[..., 2], a[..., 3],
+                                     b[..., 0], b[..., 1], b[..., 2], b[..., 3])
+    v = np.empty(np.broadcast_shapes(a.shape, b.shape)[:-1] + (3,))
+    v[..., 0], v[..., 1], v[..., 2] = vec
+    return 2.0 * np.arctan2(safe_norm(v), np.abs(cos_half))
+
+
+def _relative_parts(pw: Any, px: Any, py: Any, pz: Any,
+                    qw: Any, qx: Any, qy: Any, qz: Any) -> tuple[Any, Any, Any, Any]:
+    """The scalar and the vector part of ``p* q`` (floats or arrays).
+
+    ``p* q = [pw qw + pv.qv, (pw qv - qw pv) - pv x qv]``, grouped so that swapping
+    ``p`` and ``q`` negates the vector part exactly (the distance is symmetric bit for
+    bit) and that it is exactly zero for ``p == q`` (each difference is of two equal
+    products)."""
+    return (pw * qw + px * qx + py * qy + pz * qz,
+            (pw * qx - qw * px) - (py * qz - pz * qy),
+            (pw * qy - qw * py) - (pz * qx - px * qz),
+            (pw * qz - qw * pz) - (px * qy - py * qx))
+
+
+def single_distance(p: Any, q: Any) -> Any:
+    """:func:`_distance` of two single quaternions on Python floats (the same
+    operations, so the bits of a row of a batch), or None outside the plain range."""
+    a = single_unit_quaternion(p)
+    b = single_unit_quaternion(q) if a is not None else None
+    if a is None or b is None:
+        return None
+    cos_half, x, y, z = _relative_parts(*a, *b)
+    sq = x * x + y * y + z * z
+    if sq < _SAFE_MIN and (x != 0.0 or y != 0.0 or z != 0.0):
+        return None  # safe_norm rescales there (sq may have underflowed to 0)
+    return 2.0 * np.arctan2(math.sqrt(sq), abs(cos_half))
 
 
 def _to_matrix(q: np.ndarray) -> np.ndarray:
@@ -1512,6 +1538,18 @@ def _canonical_into(out: np.ndarray, q: np.ndarray, norm: np.ndarray, sign: np.n
     # w * 0 = +0.0, so none is -0.0; only rows with w = 0 need the + 0.0.
     if zero_w:
         _add(out, 0.0, out=out)
+
+
+def canonical_columns_into(out: np.ndarray, c: np.ndarray) -> None:
+    """``out`` (m, 4) = the canonical unit quaternions of the finite columns ``c``
+    (4, m, overwritten) whose squared norms lie in ``[_SAFE_MIN, _SAFE_MAX]``: the bits
+    of :func:`single_canonical` for each column."""
+    m = c.shape[1]
+    t = scratch(6, m)
+    norm, sign, tmp = t[0], t[1], t[2:6]
+    _sum_of_squares(c, norm, tmp)
+    np.sqrt(norm, out=norm)
+    _canonical_into(out, c, norm, sign)
 
 
 def _select_markley_row(K: np.ndarray, q: np.ndarray, tmp: np.ndarray, h: np.ndarray

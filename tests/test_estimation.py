@@ -19,6 +19,7 @@ from rot3d import (
     axis_angle_to_quaternion,
     matrix_to_quaternion,
     nearest_rotation_matrix,
+    orthonormal_complement,
     quaternion_canonical,
     quaternion_conjugate,
     quaternion_distance,
@@ -376,8 +377,14 @@ def test_align_vectors_single_pair_is_the_shortest_arc(rng):
 def test_align_vectors_opposite_pair_is_a_half_turn(b):
     b = np.array(b)
     q, rssd = align_vectors(-b, b)
-    assert abs(q[0]) < 1e-16 and abs(q[1:] @ b) < 1e-15  # a half turn about a normal of b
-    assert np.abs(quaternion_rotate(q, b) + b).max() < 1e-15
+    assert q[0] == 0.0 and abs(q[1:] @ b) < 1e-15  # a half turn about a normal of b
+    # the documented normal (before, a single pair took the SVD's singular vectors,
+    # which are opposite only to rounding, and the axis was any normal of b)
+    normal = orthonormal_complement(b / np.linalg.norm(b))[1]
+    assert np.allclose(q[1:], normal * np.sign(normal[np.nonzero(normal)[0][0]]),
+                       rtol=0, atol=1e-15)
+    # a few roundings of each component of b (one rotation of a vector of length |b|)
+    assert np.abs(quaternion_rotate(q, b) + b).max() < 4 * np.finfo(float).eps * np.linalg.norm(b)
     assert rssd < 1e-15
 
 

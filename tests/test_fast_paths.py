@@ -533,3 +533,19 @@ def test_rotvec_to_quaternion_kernel_equals_the_simple_formula():
     assert np.array_equal(got, want) and np.array_equal(np.signbit(got), np.signbit(want))
     for i in range(12):
         assert np.array_equal(rot3d.rotvec_to_quaternion(v[i]), got[i])
+
+
+def test_one_pair_of_vectors_gives_the_bits_of_its_set_in_a_batch():
+    # align_vectors of one pair: the Python-float path for (3,) and (1, 3) vectors, and
+    # the array path for a batch of one-pair sets, run the same operations
+    rng = np.random.default_rng(12)
+    b = rng.standard_normal((40, 1, 3))
+    a = rng.standard_normal((40, 1, 3))
+    a[:4] = b[:4] * np.array([2.0, -1.0, 1e-200, 1e150])[:, None, None]  # special
+    a[4] = -b[4] + 1e-9
+    q, rssd = rot3d.align_vectors(a, b)
+    for i in range(40):
+        for x, y in ((a[i, 0], b[i, 0]), (a[i], b[i]), (a[i, 0].tolist(), b[i, 0].tolist())):
+            qi, ri = rot3d.align_vectors(x, y)
+            assert qi.shape == (4,) and np.shape(ri) == ()
+            assert qi.tobytes() == q[i].tobytes() and ri.tobytes() == rssd[i].tobytes()

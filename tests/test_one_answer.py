@@ -236,6 +236,15 @@ def _cases() -> dict[str, tuple[Callable[..., Any], list[tuple]]]:
     c["rotation_mean_geodesic"] = (lambda x: r.rotation_mean(x, method="geodesic"),
                                    _single(sets))
     c["align_vectors"] = (r.align_vectors, list(zip(a_sets, b_sets, strict=True)))
+    # sets of one pair (shape (1, 3)): random, parallel, opposite, nearly opposite,
+    # tiny and huge vectors
+    one_a = [g.standard_normal(3) for _ in range(4)]
+    one_b = [g.standard_normal(3) for _ in range(4)]
+    one_a += [one_b[0] * 2.0, -one_b[1], -one_b[2] + 1e-9, one_b[3] * 1e-200,
+              one_b[3] * 1e150, one_b[0] + 1e-17]
+    one_b += [one_b[0], one_b[1], one_b[2], one_b[3], one_b[3], one_b[0]]
+    c["align_vectors_one_pair"] = (r.align_vectors, [
+        (a[None], b[None]) for a, b in zip(one_a, one_b, strict=True)])
     c["align_points"] = (r.align_points, list(zip(a_sets, b_sets, strict=True)))
     c["align_points_scaled"] = (lambda a, b: r.align_points(a, b, scale=True),
                                 list(zip(a_sets, b_sets, strict=True)))
