@@ -239,7 +239,9 @@ def _chordal_mean(q: np.ndarray, w: np.ndarray | None) -> np.ndarray:
     ``(4, m) @ (m, 4)`` per block of rows."""
     if q.size == 0:  # an empty batch of sets
         return np.empty(q.shape[:-2] + (4,))
-    M = np.zeros(q.shape[:-2] + (4, 4))
+    if q.shape[-2] == 1:  # M = q q^T / |q|^2: its top eigenvector is q / |q| exactly
+        return quaternion_canonical(q[..., 0, :])
+    M: Any = 0.0
     for rows in _blocks(q.shape[-2]):
         block = q[..., rows, :]
         sq = np.einsum("...i,...i->...", block, block)
@@ -253,10 +255,10 @@ def _chordal_mean(q: np.ndarray, w: np.ndarray | None) -> np.ndarray:
             scale = np.where(safe, 1.0 / np.where(safe, sq, 1.0), 1.0)
         if w is not None:
             scale *= w[..., rows]
-        M += np.matmul(np.swapaxes(block, -1, -2), block * scale[..., None])
+        M = M + np.matmul(block.swapaxes(-1, -2), block * scale[..., None])
     values, vectors = np.linalg.eigh(M)
     top = values[..., -1]
-    if np.any(top - values[..., -2] <= _TIE_RTOL * top):
+    if (top - values[..., -2] <= _TIE_RTOL * top).any():
         raise ValueError(
             "q: the mean is not unique: the two largest eigenvalues of sum w q q^T are "
             "equal to rounding (the rotations are spread symmetrically, for example two "

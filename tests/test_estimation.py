@@ -607,3 +607,14 @@ def test_matrix_input_of_mean_is_checked_with_the_package_tolerance(rng):
     assert np.abs(rotation_mean(noisy) - rotation_mean(R)).max() < 1e-8
     assert np.abs(matrix_to_quaternion(rotation_mean(R))
                   - rotation_mean(matrix_to_quaternion(R))).max() < TOL
+
+
+def test_mean_of_a_set_of_one_is_its_canonical_rotation():
+    q = np.array([[[-0.5, 0.5, -0.5, 0.5]], [[0.0, -3.0, 4.0, 0.0]], [[2e-300, 0, 0, 0]]])
+    assert rotation_mean(q).tobytes() == quaternion_canonical(q[:, 0]).tobytes()
+    np.testing.assert_allclose(rotation_mean(q, method="geodesic"),
+                               quaternion_canonical(q[:, 0]), rtol=0, atol=1e-15)
+    R = quaternion_to_matrix(q[1, 0])
+    np.testing.assert_allclose(rotation_mean(R[None]), R, rtol=0, atol=1e-15)
+    with pytest.raises(ValueError, match="zero quaternion"):
+        rotation_mean([[0.0, 0.0, 0.0, 0.0]])
