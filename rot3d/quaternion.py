@@ -1656,7 +1656,9 @@ def _norm4(v: list[float]) -> float | None:
 
 def single_slerp(p: Any, q: Any, t: Any) -> np.ndarray | None:
     """rot3d.quaternion.slerp for one pair and one float ``t``, on Python floats."""
-    if type(t) is not float and type(t) is not int:
+    if type(t) is np.ndarray and t.shape == () and t.dtype == np.float64:
+        t = float(t)  # a batch of one (see batch_of_one)
+    if type(t) is not float and type(t) is not int and type(t) is not np.float64:
         return None
     tt = float(t)
     if tt - tt != 0.0 or abs(tt) > _SLERP_T_MAX:
@@ -1682,4 +1684,5 @@ def single_slerp(p: Any, q: Any, t: Any) -> np.ndarray | None:
     n = _norm4(out)
     if not n:
         return None
-    return np.array([x / n for x in out])
+    # + 0.0: the kernel's product with the identity sums from +0 (no negative zeros)
+    return np.array([x / n + 0.0 for x in out])

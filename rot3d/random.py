@@ -148,18 +148,8 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
     ``w >= 0`` directly. Sines and cosines come from the tangent of the half angle,
     because NumPy's ``tan`` is vectorised and its ``sin`` and ``cos`` are not; three
     uniform draws also cost less than four Gaussian ones."""
-    if not size:  # one quaternion: the same operations on Python floats
-        u1, u2, u3 = rng.random(3).tolist()  # the draws of a batch of one
-        ta, tb = np.tan([u2 * np.pi - _HALF_PI, u3 * _HALF_PI - _QUARTER_PI]).tolist()
-        pairs = []
-        for radius, tangent in ((math.sqrt(u1), tb), (math.sqrt(1.0 - u1), ta)):
-            sq = tangent * tangent
-            f = radius / (1.0 + sq)
-            pairs.append((f * (1.0 - sq), f * (tangent + tangent)))
-        (w, z), (x, y) = pairs
-        if w == 0:  # see below
-            return _canonical_sign(np.array([w, x, y, z]))
-        return np.array([w, x, y, z])
+    if prod(size) == 1:  # one quaternion: the same operations on Python floats
+        return _hopf_quaternion(rng).reshape(size + (4,))
     # Three draws per row, so that the first k quaternions of a batch do not depend on
     # its size (as for NumPy's own samplers).
     q = map_rows(_hopf_block, [rng.random((prod(size), 3))], [(3,)], (4,))
@@ -169,6 +159,22 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
     if at_zero.any():
         q[at_zero] = _canonical_sign(q[at_zero])
     return q.reshape(size + (4,))
+
+
+def _hopf_quaternion(rng: np.random.Generator) -> np.ndarray:
+    """:func:`_hopf_block` on Python floats for one quaternion (the draws and the bits
+    of a batch of one)."""
+    u1, u2, u3 = rng.random(3).tolist()  # the draws of a batch of one
+    ta, tb = np.tan([u2 * np.pi - _HALF_PI, u3 * _HALF_PI - _QUARTER_PI]).tolist()
+    pairs = []
+    for radius, tangent in ((math.sqrt(u1), tb), (math.sqrt(1.0 - u1), ta)):
+        sq = tangent * tangent
+        f = radius / (1.0 + sq)
+        pairs.append((f * (1.0 - sq), f * (tangent + tangent)))
+    (w, z), (x, y) = pairs
+    if w == 0:  # see _hopf_quaternions
+        return _canonical_sign(np.array([w, x, y, z]))
+    return np.array([w, x, y, z])
 
 
 def random_quaternions(size: Any = None, rng: Any = None) -> np.ndarray:

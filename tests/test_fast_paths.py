@@ -549,3 +549,14 @@ def test_one_pair_of_vectors_gives_the_bits_of_its_set_in_a_batch():
             qi, ri = rot3d.align_vectors(x, y)
             assert qi.shape == (4,) and np.shape(ri) == ()
             assert qi.tobytes() == q[i].tobytes() and ri.tobytes() == rssd[i].tobytes()
+
+
+def test_slerp_single_paths_have_no_negative_zeros():
+    # the kernel writes its rows by a product with the identity, which sums from +0
+    p = np.array([-1e-9, -1.0, -0.0, -0.0])
+    q = np.array([-np.sqrt(0.5), -0.0, -0.0, -np.sqrt(0.5)])
+    batch = rot3d.slerp(np.stack([p] * 50), np.stack([q] * 50), np.zeros(50))[0]
+    assert not np.signbit(batch[2:]).any()
+    for t in (0.0, np.float64(0.0), np.zeros(1)):
+        one = rot3d.slerp(p[None], q[None], t) if np.ndim(t) else rot3d.slerp(p, q, t)
+        assert one.reshape(4).tobytes() == batch.tobytes()
