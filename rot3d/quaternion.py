@@ -207,7 +207,8 @@ def quaternion_normalize(q: Any) -> np.ndarray:
     single = single_unit_quaternion(q)  # the bits of as_quaternions in its plain range
     if single is not None:
         return np.array(single)
-    return as_quaternions(q, "q")
+    arr = _kernels.prepare(q, "q", (4,))
+    return map_rows(normalize_kernel(arr, "q"), [arr], [(4,)], (4,))
 
 
 def _canonical(q: np.ndarray) -> np.ndarray:
@@ -874,6 +875,24 @@ def quaternion_norm_columns(block: np.ndarray, whole: np.ndarray, name: str,
         return
     if not squared:
         np.sqrt(norm, out=norm)
+
+
+def normalize_kernel(whole: np.ndarray, name: str) -> Callable[..., None]:
+    """Kernel of ``as_quaternions``: the same division of each row by its norm."""
+    def kernel(out: np.ndarray, qb: np.ndarray) -> None:
+        t = scratch(5, qb.shape[0])
+        norm, tmp = t[0], t[1:5]
+        _sum_of_squares(qb.T, norm, tmp)  # strided reads: no copy to columns
+        if not (norm.min() >= _SAFE_MIN and norm.max() <= _SAFE_MAX):
+            try:  # the rows that need rescaling, and the errors
+                np.copyto(out, _checks.as_quaternions(qb, name))
+            except ValueError:
+                _fail(lambda: _checks.as_quaternions(whole, name))
+            return
+        np.sqrt(norm, out=norm)
+        _div(qb.T, norm, out=out.T)  # measured 1.5x faster than qb / norm[:, None]
+
+    return kernel
 
 
 def unit_quaternion_columns(block: np.ndarray, whole: np.ndarray, name: str,

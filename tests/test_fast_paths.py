@@ -560,3 +560,21 @@ def test_slerp_single_paths_have_no_negative_zeros():
     for t in (0.0, np.float64(0.0), np.zeros(1)):
         one = rot3d.slerp(p[None], q[None], t) if np.ndim(t) else rot3d.slerp(p, q, t)
         assert one.reshape(4).tobytes() == batch.tobytes()
+
+
+@pytest.mark.parametrize("n", SIZES)
+def test_normalize_kernel_has_the_bits_of_the_whole_array_code(n):
+    q = _quaternions(n, 4)
+    q[::5, 1] = -0.0
+    if n > 3:
+        q[1] = [1e-300, -0.0, 3e-301, 0.0]  # subnormal risk: the block's general code
+        q[2] = [1e300, -1e300, 2.0, -0.0]  # overflow risk
+    got = rot3d.quaternion_normalize(q)
+    assert got.tobytes() == as_quaternions(q).tobytes()
+    bad = q.copy()
+    bad[n // 2, 3] = np.nan
+    with pytest.raises(ValueError) as kernel_error:
+        rot3d.quaternion_normalize(bad)
+    with pytest.raises(ValueError) as simple_error:
+        as_quaternions(bad)
+    assert str(kernel_error.value) == str(simple_error.value)
