@@ -578,3 +578,13 @@ def test_normalize_kernel_has_the_bits_of_the_whole_array_code(n):
     with pytest.raises(ValueError) as simple_error:
         as_quaternions(bad)
     assert str(kernel_error.value) == str(simple_error.value)
+
+
+@pytest.mark.parametrize("n", [8, 29119, 29120, 29121, 58247, 100003])
+def test_one_rotation_in_pieces_has_the_bits_of_one_product(n):
+    from rot3d.quaternion import rotate_by_matrix
+
+    v = np.random.default_rng(n).standard_normal((n, 3))
+    R = rot3d.random_rotation_matrices(None, rng=n)
+    out, ok = rotate_by_matrix(v, R)
+    assert ok and out.tobytes() == np.matmul(R, v.T).T.tobytes()
