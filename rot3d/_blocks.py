@@ -14,8 +14,10 @@ kernel once for each block and reshapes the result.
 
 from __future__ import annotations
 
+import contextlib
 import functools
 import threading
+import warnings
 from collections.abc import Callable, Sequence
 from math import prod
 from typing import Any, TypeVar
@@ -189,29 +191,33 @@ def blockwise(
     return shaped[0] if len(shaped) == 1 else shaped
 
 
-def batch_of_one(*cores: tuple[int, ...]) -> Callable[[_F], _F]:
-    """Serve a batch of one rotation (float64 arrays whose batch axes all have length 1,
-    such as shape ``(1, 4)``) by the function's single-rotation code, and give the result
-    its batch axes back.
+def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
+                  ) -> Callable[[_F], _F]:
+    """Serve a batch of one rotation, and batches of up to ``rows`` rotations, by the
+    function's single-rotation code, one row at a time, and give the result its batch
+    axes back.
 
     The first ``len(cores)`` positional arguments are the arrays, with trailing shapes
     ``cores`` (``()`` for a scalar such as ``t``). The fast route is taken only when each
-    of them is a float64 ``numpy.ndarray`` that is unbatched or a batch of one (or, for a
-    scalar core, a Python float or int), and at least one is a batch of one; anything
-    else is passed through unchanged. A single rotation, a batch of one and a row of a
-    large batch give the same bits (tests/test_fast_paths.py), so only the time changes:
-    the block machinery costs tens of microseconds for one row.
+    of them is a float64 ``numpy.ndarray`` (or, for a scalar core, a Python float or int)
+    that is unbatched or has a batch of one or, for the loop, the batch shape of the
+    others; anything else is passed through unchanged. A single rotation and a row of a
+    batch give the same bits (tests/test_one_answer.py), so only the time changes: the
+    block machinery costs tens of microseconds, a single rotation a few. ``rows`` is the
+    measured break-even of each function (its single-rotation time against the block
+    code's, benchmarks/call_counts.py). If a row raises, the function runs on the whole
+    input, so that the error is the batch's own. ``warns``: the function may warn; a
+    loop that warned is run again on the whole input, which warns once for all rows.
     """
-    sizes = [prod(core) for core in cores]
-
     def decorate(func: _F) -> _F:
         @functools.wraps(func)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
             if len(args) < len(cores):
                 return func(*args, **kwargs)
+            arrays, rest = args[: len(cores)], args[len(cores) :]
             depth = 0
-            rows = list(args)
-            for i, (core, size) in enumerate(zip(cores, sizes, strict=True)):
+            shapes = []  # batch shapes of the arrays that are batched
+            for i, core in enumerate(cores):
                 a = args[i]
                 if type(a) is not np.ndarray:
                     if core == () and (type(a) is float or type(a) is int):
@@ -220,19 +226,50 @@ def batch_of_one(*cores: tuple[int, ...]) -> Callable[[_F], _F]:
                 extra = a.ndim - len(core)
                 if a.dtype != np.float64 or extra < 0 or a.shape[extra:] != core:
                     return func(*args, **kwargs)
-                if extra:
-                    if a.size != size:
-                        return func(*args, **kwargs)
-                    depth = max(depth, extra)
-                    rows[i] = a.reshape(core)
+                depth = max(depth, extra)
+                shapes.append(a.shape[:extra])
             if not depth:
                 return func(*args, **kwargs)
-            result = func(*rows, **kwargs)
-            batch = (1,) * depth
-            if isinstance(result, tuple):
-                return tuple(np.reshape(part, batch + np.shape(part)) for part in result)
-            return np.reshape(result, batch + np.shape(result))
+            if all(prod(shape) == 1 for shape in shapes):  # a batch of one
+                rows_of_one = [a.reshape(core) if type(a) is np.ndarray else a
+                               for a, core in zip(arrays, cores, strict=True)]
+                return _with_batch(func(*rows_of_one, *rest, **kwargs), (1,) * depth)
+            # The loop only for arrays of one batch shape: a broadcast argument may
+            # select other code (one rotation of many points is one BLAS product).
+            batch = shapes[0]
+            n = prod(batch)
+            if not 1 < n <= rows or any(shape != batch for shape in shapes):
+                return func(*args, **kwargs)
+            flat = [a.reshape((n,) + core) if type(a) is np.ndarray else None
+                    for a, core in zip(arrays, cores, strict=True)]
+            try:
+                with warnings.catch_warnings(record=True) if warns else _NO_CONTEXT as w:
+                    if warns:
+                        warnings.simplefilter("always")
+                    results = [func(*[a if f is None else f[k]
+                                      for a, f in zip(arrays, flat, strict=True)],
+                                    *rest, **kwargs) for k in range(n)]
+            except (ValueError, TypeError):
+                return func(*args, **kwargs)  # raises the batch's own error
+            if warns and w:
+                return func(*args, **kwargs)  # one warning for the batch
+            if isinstance(results[0], tuple):
+                return tuple(_with_batch(np.array(part), batch, stacked=True)
+                             for part in zip(*results, strict=True))
+            return _with_batch(np.array(results), batch, stacked=True)
 
         return wrapper  # type: ignore[return-value]
 
     return decorate
+
+
+_NO_CONTEXT = contextlib.nullcontext()
+
+
+def _with_batch(result: Any, batch: tuple[int, ...], stacked: bool = False) -> Any:
+    """``result`` (or each part of a tuple) reshaped to ``batch`` + its own shape (its
+    shape after the first axis if ``stacked``)."""
+    if isinstance(result, tuple):
+        return tuple(_with_batch(part, batch, stacked) for part in result)
+    shape = np.shape(result)[1:] if stacked else np.shape(result)
+    return np.reshape(result, batch + shape)

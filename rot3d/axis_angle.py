@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks, _kernels
-from rot3d._blocks import batch_of_one, blockwise, map_rows, scratch
+from rot3d._blocks import blockwise, map_rows, scratch, small_batches
 from rot3d._checks import (
     ANTISYMMETRY_ATOL,
     ORTHOGONALITY_ATOL,
@@ -160,7 +160,7 @@ def _prepare_matrices(R: Any, atol: Any) -> tuple[np.ndarray, float]:
 
 
 @keeps_float32("R")
-@batch_of_one((3, 3))
+@small_batches((3, 3), rows=8)
 def matrix_to_axis_angle(
     R: Any,
     atol: float = ORTHOGONALITY_ATOL,
@@ -262,7 +262,7 @@ def _axis_near_half_turn(R: np.ndarray, cos_angle: np.ndarray, skew: np.ndarray)
 
 
 @keeps_float32("v")
-@batch_of_one((3,))
+@small_batches((3,), rows=8)
 def rotvec_to_matrix(v: Any) -> np.ndarray:
     """Rotation matrices from rotation vectors ``v = angle * axis``.
 
@@ -320,7 +320,7 @@ def identity_plus_hat_terms(vec: np.ndarray, a: Any, b: Any) -> np.ndarray:
 
 
 @keeps_float32("R")
-@batch_of_one((3, 3))
+@small_batches((3, 3), rows=8)
 def matrix_to_rotvec(
     R: Any, atol: float = ORTHOGONALITY_ATOL, *, validate: bool = True
 ) -> np.ndarray:

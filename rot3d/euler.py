@@ -36,7 +36,7 @@ from typing import Any, ParamSpec, TypeVar
 import numpy as np
 
 from rot3d import _kernels
-from rot3d._blocks import batch_of_one, blockwise, columns, map_rows
+from rot3d._blocks import blockwise, columns, map_rows, small_batches
 from rot3d._checks import (
     angles_in_radians,
     as_float_array,
@@ -146,7 +146,7 @@ def _as_euler_angles(angles: Any) -> np.ndarray:
 
 @_requires_extrinsic
 @keeps_float32("angles")
-@batch_of_one((3,))
+@small_batches((3,), rows=3)
 def euler_to_matrix(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -385,7 +385,7 @@ def _euler_entries(kind: str, seq: str, extrinsic: bool, cos_sin: list[tuple[Any
 
 @_requires_extrinsic
 @keeps_float32("angles")
-@batch_of_one((3,))
+@small_batches((3,), rows=4)
 def euler_to_quaternion(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -616,7 +616,7 @@ def _canonical_sign(unit: np.ndarray) -> np.ndarray:
 
 @_requires_extrinsic
 @keeps_float32("q")
-@batch_of_one((4,))
+@small_batches((4,), rows=4, warns=True)
 def quaternion_to_euler(
     q: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -703,7 +703,7 @@ def quaternion_to_euler(
 
 @_requires_extrinsic
 @keeps_float32("R")
-@batch_of_one((3, 3))
+@small_batches((3, 3), rows=4, warns=True)
 def matrix_to_euler(
     R: Any, seq: str, *, extrinsic: bool, validate: bool = True, degrees: bool = False
 ) -> np.ndarray:

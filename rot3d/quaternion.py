@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 
 from rot3d import _checks, _kernels
-from rot3d._blocks import batch_of_one, blockwise, map_rows, scratch
+from rot3d._blocks import blockwise, map_rows, scratch, small_batches
 from rot3d._checks import (
     ORTHOGONALITY_ATOL,
     angles_in_radians,
@@ -112,7 +112,7 @@ def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("p", "q")
-@batch_of_one((4,), (4,))
+@small_batches((4,), (4,))
 def quaternion_multiply(p: Any, q: Any) -> np.ndarray:
     """Hamilton product ``p q`` (``i j = k``), broadcasting over leading axes.
 
@@ -187,7 +187,7 @@ def finite_norm(q: np.ndarray, name: str) -> np.ndarray:
 
 
 @keeps_float32("q")
-@batch_of_one((4,))
+@small_batches((4,), rows=4)
 def quaternion_normalize(q: Any) -> np.ndarray:
     """Unit quaternions ``q / |q|``.
 
@@ -218,7 +218,7 @@ def _canonical(q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
-@batch_of_one((4,))
+@small_batches((4,), rows=4)
 def quaternion_canonical(q: Any) -> np.ndarray:
     """The canonical one of ``+-q``: normalised, ``w >= 0``, and for ``w == 0`` the first
     non-zero of ``x, y, z`` positive. ``q`` and ``-q`` are the same rotation.
@@ -261,7 +261,7 @@ def _rotate(q: np.ndarray, v: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("v")
-@batch_of_one((4,), (3,))
+@small_batches((4,), (3,), rows=8)
 def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
     """Rotate vectors: ``q v q*`` for the normalised ``q``.
 
@@ -304,7 +304,7 @@ def quaternion_rotate(q: Any, v: Any) -> np.ndarray:
 
 
 @keeps_float32("p", "q")
-@batch_of_one((4,), (4,))
+@small_batches((4,), (4,), rows=8)
 def quaternion_distance(p: Any, q: Any, *, degrees: bool = False) -> np.ndarray:
     """Angle of the rotation ``p^-1 q`` taking ``p`` to ``q``: the geodesic distance on
     SO(3), in ``[0, pi]`` (the same for ``q`` and ``-q``).
@@ -391,7 +391,7 @@ def _to_matrix(q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
-@batch_of_one((4,))
+@small_batches((4,), rows=6)
 def quaternion_to_matrix(q: Any) -> np.ndarray:
     """Rotation matrices of quaternions (normalised first): ``R @ v == q v q*``.
 
@@ -441,7 +441,7 @@ def _matrix_tolerance(R: np.ndarray, atol: Any) -> float:
 
 
 @keeps_float32("R")
-@batch_of_one((3, 3))
+@small_batches((3, 3), rows=6)
 def matrix_to_quaternion(
     R: Any, atol: float = ORTHOGONALITY_ATOL, *, validate: bool = True
 ) -> np.ndarray:
@@ -560,7 +560,7 @@ def quaternion_to_axis_angle(q: Any, *, degrees: bool = False) -> tuple:
 
 
 @keeps_float32("v")
-@batch_of_one((3,))
+@small_batches((3,), rows=8)
 def rotvec_to_quaternion(v: Any) -> np.ndarray:
     """Canonical unit quaternions of rotation vectors: ``[cos(t/2), sin(t/2)/t v]``,
     ``t = |v|`` (``sin(t/2)/t`` is evaluated by its Taylor series for tiny ``t``).
@@ -592,7 +592,7 @@ def _rotvec_to_quaternion(v: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
-@batch_of_one((4,))
+@small_batches((4,), rows=6)
 def quaternion_to_rotvec(q: Any) -> np.ndarray:
     """Rotation vectors ``angle * axis`` of quaternions, ``|v|`` in ``[0, pi]``.
 
@@ -725,7 +725,7 @@ def quaternion_to_exp_form(q: Any) -> tuple:
 
 
 @keeps_float32("p", "q")
-@batch_of_one((4,), (4,), ())
+@small_batches((4,), (4,), (), rows=6)
 def slerp(p: Any, q: Any, t: Any) -> np.ndarray:
     """Spherical linear interpolation along the shorter arc from ``p`` (``t = 0``) to
     ``q`` (``t = 1``).
@@ -1679,7 +1679,7 @@ def _norm4(v: list[float]) -> float | None:
 def single_slerp(p: Any, q: Any, t: Any) -> np.ndarray | None:
     """rot3d.quaternion.slerp for one pair and one float ``t``, on Python floats."""
     if type(t) is np.ndarray and t.shape == () and t.dtype == np.float64:
-        t = float(t)  # a batch of one (see batch_of_one)
+        t = float(t)  # a batch of one (see small_batches)
     if type(t) is not float and type(t) is not int and type(t) is not np.float64:
         return None
     tt = float(t)

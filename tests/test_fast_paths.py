@@ -459,8 +459,8 @@ _V, _T = _RNG.standard_normal((_N, 3)), _RNG.uniform(0, 1, _N)
 _ANGLES = _RNG.uniform(-3, 3, (_N, 3))
 _R = rot3d.quaternion_to_matrix(_Q)
 #: The functions that serve a batch of one by their single-rotation code
-#: (rot3d._blocks.batch_of_one), with batched arguments.
-BATCH_OF_ONE = {
+#: (rot3d._blocks.small_batches), with batched arguments.
+SMALL_BATCHES = {
     "quaternion_canonical": (rot3d.quaternion_canonical, (_Q,)),
     "quaternion_multiply": (rot3d.quaternion_multiply, (_P, _Q)),
     "rotvec_to_matrix": (rot3d.rotvec_to_matrix, (_V,)),
@@ -485,9 +485,9 @@ BATCH_OF_ONE = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(BATCH_OF_ONE))
+@pytest.mark.parametrize("name", sorted(SMALL_BATCHES))
 def test_a_batch_of_one_has_the_bits_of_its_row_in_a_large_batch(name):
-    fn, args = BATCH_OF_ONE[name]
+    fn, args = SMALL_BATCHES[name]
     big = fn(*args)
     for i in (0, 7, B + 3, _N - 1):
         one = fn(*(a[i : i + 1] for a in args))
@@ -588,3 +588,34 @@ def test_one_rotation_in_pieces_has_the_bits_of_one_product(n):
     R = rot3d.random_rotation_matrices(None, rng=n)
     out, ok = rotate_by_matrix(v, R)
     assert ok and out.tobytes() == np.matmul(R, v.T).T.tobytes()
+
+
+@pytest.mark.parametrize("name", sorted(SMALL_BATCHES))
+def test_small_batches_have_the_bits_of_their_rows_in_a_large_batch(name):
+    # batches of 2 to 9 rows: the loop over the single-rotation code (up to each
+    # function's break-even) or the block code
+    fn, args = SMALL_BATCHES[name]
+    big = fn(*args)
+    for n in range(2, 10):
+        got = fn(*(a[B : B + n] for a in args))
+        assert got.tobytes() == big[B : B + n].tobytes()
+    square = fn(*(a[:6].reshape((2, 3) + a.shape[1:]) for a in args))
+    assert square.tobytes() == big[:6].tobytes() and square.shape[:2] == (2, 3)
+
+
+def test_small_batches_keep_errors_warnings_and_broadcasting():
+    q = _Q[:4].copy()
+    q[2, 1] = np.nan
+    with pytest.raises(ValueError, match="q contains NaN or infinite values"):
+        rot3d.quaternion_to_matrix(q)
+    with pytest.raises(ValueError, match="q contains a zero quaternion"):
+        rot3d.quaternion_to_matrix(np.array([[1.0, 0, 0, 0], [0.0, 0, 0, 0]]))
+    # gimbal lock in two of three rows: one warning that counts both
+    R = rot3d.euler_to_matrix([[0.1, np.pi / 2, 0.2], [0.3, 0.4, 0.5], [0.1, -np.pi / 2, 0]],
+                              "xyz", extrinsic=True)
+    with pytest.warns(rot3d.GimbalLockWarning) as record:
+        rot3d.matrix_to_euler(R, "xyz", extrinsic=True)
+    assert len(record) == 1 and "2 " in str(record[0].message)
+    # one quaternion and a few vectors: the one-matrix product, not the loop
+    R = rot3d.quaternion_to_matrix(_Q[0])
+    assert rot3d.quaternion_rotate(_Q[0], _V[:3]).tobytes() == np.matmul(R, _V[:3].T).T.tobytes()
