@@ -205,27 +205,30 @@ def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
     batch give the same bits (tests/test_one_answer.py), so only the time changes: the
     block machinery costs tens of microseconds, a single rotation a few. ``rows`` is the
     measured break-even of each function (its single-rotation time against the block
-    code's, benchmarks/call_counts.py). If a row raises, the function runs on the whole
+    code's: ``benchmarks/small_batches.py``). If a row raises, the function runs on the whole
     input, so that the error is the batch's own. ``warns``: the function may warn; a
     loop that warned is run again on the whole input, which warns once for all rows.
     """
+    largest = [rows * prod(core) for core in cores]
+
     def decorate(func: _F) -> _F:
         @functools.wraps(func)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            if len(args) < len(cores):
-                return func(*args, **kwargs)
+            if len(args) < len(cores) or (type(args[0]) is np.ndarray
+                                          and args[0].size > largest[0]):
+                return func(*args, **kwargs)  # the common case first: a large batch
             arrays, rest = args[: len(cores)], args[len(cores) :]
             depth = 0
-            shapes = []  # batch shapes of the arrays that are batched
-            for i, core in enumerate(cores):
-                a = args[i]
+            shapes = []  # batch shapes of the arrays
+            for a, core, most in zip(arrays, cores, largest, strict=True):
                 if type(a) is not np.ndarray:
                     if core == () and (type(a) is float or type(a) is int):
                         continue
                     return func(*args, **kwargs)
                 extra = a.ndim - len(core)
-                if a.dtype != np.float64 or extra < 0 or a.shape[extra:] != core:
-                    return func(*args, **kwargs)
+                if (a.size > most or a.dtype != np.float64 or extra < 0
+                        or a.shape[extra:] != core):
+                    return func(*args, **kwargs)  # the first test: large batches
                 depth = max(depth, extra)
                 shapes.append(a.shape[:extra])
             if not depth:

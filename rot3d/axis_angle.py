@@ -262,7 +262,7 @@ def _axis_near_half_turn(R: np.ndarray, cos_angle: np.ndarray, skew: np.ndarray)
 
 
 @keeps_float32("v")
-@small_batches((3,), rows=8)
+@small_batches((3,), rows=6)
 def rotvec_to_matrix(v: Any) -> np.ndarray:
     """Rotation matrices from rotation vectors ``v = angle * axis``.
 

@@ -146,7 +146,7 @@ def _as_euler_angles(angles: Any) -> np.ndarray:
 
 @_requires_extrinsic
 @keeps_float32("angles")
-@small_batches((3,), rows=3)
+@small_batches((3,), rows=2)
 def euler_to_matrix(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -385,7 +385,7 @@ def _euler_entries(kind: str, seq: str, extrinsic: bool, cos_sin: list[tuple[Any
 
 @_requires_extrinsic
 @keeps_float32("angles")
-@small_batches((3,), rows=4)
+@small_batches((3,), rows=2)
 def euler_to_quaternion(
     angles: Any, seq: str, *, extrinsic: bool, degrees: bool = False
 ) -> np.ndarray:
@@ -703,7 +703,7 @@ def quaternion_to_euler(
 
 @_requires_extrinsic
 @keeps_float32("R")
-@small_batches((3, 3), rows=4, warns=True)
+@small_batches((3, 3), rows=2, warns=True)
 def matrix_to_euler(
     R: Any, seq: str, *, extrinsic: bool, validate: bool = True, degrees: bool = False
 ) -> np.ndarray:

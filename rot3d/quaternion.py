@@ -187,7 +187,7 @@ def finite_norm(q: np.ndarray, name: str) -> np.ndarray:
 
 
 @keeps_float32("q")
-@small_batches((4,), rows=4)
+@small_batches((4,), rows=3)
 def quaternion_normalize(q: Any) -> np.ndarray:
     """Unit quaternions ``q / |q|``.
 
@@ -391,7 +391,7 @@ def _to_matrix(q: np.ndarray) -> np.ndarray:
 
 
 @keeps_float32("q")
-@small_batches((4,), rows=6)
+@small_batches((4,), rows=5)
 def quaternion_to_matrix(q: Any) -> np.ndarray:
     """Rotation matrices of quaternions (normalised first): ``R @ v == q v q*``.
 
