@@ -102,10 +102,20 @@ def safe_norm(v: np.ndarray, axis: int = -1) -> np.ndarray:
     ``sqrt(sum(v**2))`` calls a tiny but non-zero vector zero. The slow rescaled path
     runs only for the elements that need it.
     """
-    sq = squared_norm(v) if axis in (-1, v.ndim - 1) else np.sum(v * v, axis=axis)
+    last = axis in (-1, v.ndim - 1)
+    sq = squared_norm(v) if last else np.sum(v * v, axis=axis)
     norm = np.sqrt(sq)
     bad = (sq < _SAFE_SQUARED_MIN) | (sq > _SAFE_SQUARED_MAX)
-    if np.any(bad):
+    if last and norm.ndim and bad.any():
+        # only those rows (zero vectors are common, and the whole array would cost
+        # several passes): the same operations on each row
+        rows = v[bad]
+        scale = np.max(np.abs(rows), axis=-1)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            scaled = rows / np.where(scale > 0, scale, 1.0)[:, None]
+        with np.errstate(over="ignore"):  # a norm above the largest float is inf
+            norm[bad] = scale * np.sqrt(np.sum(scaled * scaled, axis=-1))
+    elif np.any(bad):
         scale = np.max(np.abs(v), axis=axis)
         with np.errstate(invalid="ignore", divide="ignore"):
             scaled = v / np.expand_dims(np.where(scale > 0, scale, 1.0), axis)

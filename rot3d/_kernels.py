@@ -130,6 +130,12 @@ def _sum_of_squares_flat(flat: np.ndarray) -> Any:
     return np.add.reduce(_vecdot(head, head)) + np.dot(tail, tail)
 
 
+def plain_or_zero(sq: np.ndarray) -> bool:
+    """Whether every squared norm in ``sq`` is 0 or in ``[_SAFE_MIN, _SAFE_MAX]`` (the
+    test after the cheaper ``min``/``max`` one failed; False for NaN)."""
+    return bool((((sq >= _SAFE_MIN) & (sq <= _SAFE_MAX)) | (sq == 0)).all())
+
+
 def _fail(check: Callable[[], Any]) -> None:
     """Run the simple path's whole-array check, which raises its own error."""
     check()

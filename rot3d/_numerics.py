@@ -74,12 +74,17 @@ def _unit_axes(axis: Any, angle: Any) -> tuple[np.ndarray, np.ndarray]:
 
 
 def sinc_into(x: np.ndarray, out: np.ndarray, tmp: np.ndarray) -> None:
-    """``_sinc(x)`` into ``out`` with the same operations (``tmp`` is
-    ``(2, m)`` scratch; ``out`` may be ``x``)."""
+    """``_sinc(x)`` into ``out`` with the same operations (``tmp`` is ``(2, m)``
+    scratch; ``out`` may be ``x``; ``x`` finite). The rows below :data:`_TAYLOR_MAX`
+    (zero and small angles, common in real data) are replaced by their series after the
+    vectorised formula, so that they cost a gather and a scatter, not the whole-array
+    code for the block."""
     np.abs(x, out=tmp[0])
-    if tmp[0].min() < _TAYLOR_MAX or tmp[0].max() > _SINC_HUGE:
+    if tmp[0].max() > _SINC_HUGE:
         np.copyto(out, _sinc(x))
         return
+    small = np.less(tmp[0], _TAYLOR_MAX) if tmp[0].min() < _TAYLOR_MAX else None
+    x_small = x[small] if small is not None else None  # before out (maybe x) is written
     t, den = tmp
     _mul(x, 0.5, out=t)
     np.tan(t, out=t)
@@ -87,7 +92,13 @@ def sinc_into(x: np.ndarray, out: np.ndarray, tmp: np.ndarray) -> None:
     _add(1.0, den, out=den)
     _mul(den, x, out=den)
     _add(t, t, out=t)
-    _div(t, den, out=out)
+    if x_small is None:
+        _div(t, den, out=out)
+        return
+    with np.errstate(invalid="ignore"):  # 0 / 0 at x = 0: replaced by the series
+        _div(t, den, out=out)
+    x2 = x_small * x_small
+    out[small] = 1.0 - x2 / 6.0 * (1.0 - x2 / 20.0)
 
 
 def _single_sinc(x: float) -> float:

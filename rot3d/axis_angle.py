@@ -296,7 +296,8 @@ def _rotvec_to_matrix(v: np.ndarray) -> np.ndarray:
         unit = vec / np.where(huge, theta, 1.0)[..., None]
         return np.where(huge[..., None, None], _rotation_from_unit_axis(unit, theta),
                         _rotvec_to_matrix(ordinary))
-    return identity_plus_hat_terms(vec, _sinc(theta), _one_minus_cos_over_square(theta))
+    # + 0.0: no negative zeros (the kernel's BLAS sums start from +0)
+    return identity_plus_hat_terms(vec, _sinc(theta), _one_minus_cos_over_square(theta)) + 0.0
 
 
 def identity_plus_hat_terms(vec: np.ndarray, a: Any, b: Any) -> np.ndarray:
@@ -527,11 +528,16 @@ def rotvec_to_matrix_kernel(whole: np.ndarray) -> Callable[..., None]:
         if not (theta.min() >= _SAFE_MIN and theta.max() <= _SAFE_MAX):
             if not finite(vb):
                 _fail(lambda: _checks.as_vectors(whole, "v"))
-            # zero or extreme rows: those rows only to the general code (the others keep
-            # the kernel's bits); here they become the zero vector's harmless numbers
-            special = ~((theta >= _SAFE_MIN) & (theta <= _SAFE_MAX))
+            # A zero vector gives the identity here (a and b of any angle times zero
+            # components, summed from +0 by the BLAS product): it gets theta = 1. Other
+            # extreme rows (tiny or huge) go to the general code, those rows only (the
+            # others keep the kernel's bits); here they become such harmless numbers.
+            outside = ~((theta >= _SAFE_MIN) & (theta <= _SAFE_MAX))
+            special = outside & (c != 0).any(axis=0)
             c[:, special] = 0.0
-            theta[special] = 1.0
+            theta[outside] = 1.0
+            if not special.any():
+                special = None
         np.sqrt(theta, out=theta)
         rotvec_coefficients(theta, a, b, t)
         bc = p[7:10]  # b x, b y, b z for a moment
@@ -569,7 +575,9 @@ def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:
         return None
     x, y, z = vec
     sq = x * x + y * y + z * z
-    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # zero, extreme or non-finite: the array path
+    if x == 0.0 and y == 0.0 and z == 0.0:
+        return np.eye(3)  # the kernel's row for a zero vector
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # extreme or non-finite: the array path
         return None
     # the kernel's operations in its order (rotvec_coefficients, then the products and
     # sums of rotvec_to_matrix_kernel), so that one vector gets the bits of a batch row

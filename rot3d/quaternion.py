@@ -51,6 +51,7 @@ from rot3d._kernels import (
     _sub,
     _sum_of_squares,
     finite,
+    plain_or_zero,
     product_into,
 )
 from rot3d._numerics import (
@@ -1383,7 +1384,8 @@ def rotvec_to_quaternion_kernel(whole: np.ndarray) -> Callable[..., None]:
         c, q, half, s, tmp = w[0:3], w[3:7], w[7], w[8], w[9:11]
         np.copyto(c, vb.T)  # a (1, 3) block broadcasts
         _sum_of_squares(c, half, q[0:3])
-        if not (half.min() >= _SAFE_MIN and half.max() <= _SAFE_MAX):
+        # zero vectors (the identity) run the formulas too: cos 0 = 1, sinc 0 = 1
+        if not (half.min() >= _SAFE_MIN and half.max() <= _SAFE_MAX or plain_or_zero(half)):
             if not finite(c):
                 _fail(lambda: as_vectors(whole, "v"))
             np.copyto(out, _rotvec_to_quaternion(np.broadcast_to(vb, (m, 3))))
@@ -1399,8 +1401,9 @@ def rotvec_to_quaternion_kernel(whole: np.ndarray) -> Callable[..., None]:
         else:
             np.copysign(1.0, q[0], out=s)
         _mul(q, s, out=q)
-        _add(q, 0.0, out=q)  # no negative zeros, as _canonical
-        product_into(q.T, _IDENTITY_4, out)  # finite: exact (see _IDENTITY_3)
+        # finite: exact (see _IDENTITY_3), and no negative zeros, as _canonical (the
+        # product sums from +0)
+        product_into(q.T, _IDENTITY_4, out)
 
     return kernel
 
@@ -1412,7 +1415,9 @@ def single_rotvec_to_quaternion(v: Any) -> np.ndarray | None:
         return None
     x, y, z = vec
     sq = x * x + y * y + z * z
-    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # zero, extreme or non-finite: the array path
+    if sq == 0.0 and x == 0.0 and y == 0.0 and z == 0.0:
+        return np.array([1.0, 0.0, 0.0, 0.0])  # the kernel's row for a zero vector
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # extreme or non-finite: the array path
         return None
     half = 0.5 * math.sqrt(sq)
     s = 0.5 * _single_sinc(half)
