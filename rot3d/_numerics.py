@@ -10,7 +10,7 @@ import numpy as np
 
 from rot3d._checks import as_angles, as_vectors, broadcast_batch, unit_rows
 
-_mul, _add, _div = np.multiply, np.add, np.divide
+_mul, _add, _sub, _div = np.multiply, np.add, np.subtract, np.divide
 
 # Below this argument the Taylor polynomials are exact to float64 precision
 # (the first neglected term of sin(x)/x is x**6/5040 < 1e-28).
@@ -80,8 +80,18 @@ def sinc_into(x: np.ndarray, out: np.ndarray, tmp: np.ndarray) -> None:
     vectorised formula, so that they cost a gather and a scatter, not the whole-array
     code for the block."""
     np.abs(x, out=tmp[0])
-    if tmp[0].max() > _SINC_HUGE:
+    largest = tmp[0].max()
+    if largest > _SINC_HUGE:
         np.copyto(out, _sinc(x))
+        return
+    if largest < _TAYLOR_MAX:  # all small (gyroscope increments): the series alone
+        x2, u = tmp[1], tmp[0]
+        _mul(x, x, out=x2)
+        _div(x2, 20.0, out=u)
+        _sub(1.0, u, out=u)
+        _div(x2, 6.0, out=x2)
+        _mul(x2, u, out=x2)
+        _sub(1.0, x2, out=out)  # 1 - x2 / 6 (1 - x2 / 20), as _sinc
         return
     small = np.less(tmp[0], _TAYLOR_MAX) if tmp[0].min() < _TAYLOR_MAX else None
     x_small = x[small] if small is not None else None  # before out (maybe x) is written
