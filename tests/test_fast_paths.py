@@ -619,3 +619,23 @@ def test_small_batches_keep_errors_warnings_and_broadcasting():
     # one quaternion and a few vectors: the one-matrix product, not the loop
     R = rot3d.quaternion_to_matrix(_Q[0])
     assert rot3d.quaternion_rotate(_Q[0], _V[:3]).tobytes() == np.matmul(R, _V[:3].T).T.tobytes()
+
+
+@pytest.mark.parametrize("kind", ["mixed", "all small", "zeros", "huge", "ordinary"])
+def test_sinc_into_has_the_bits_of_sinc(kind):
+    from rot3d._numerics import _sinc, sinc_into
+
+    rng = np.random.default_rng(3)
+    x = {"mixed": np.concatenate([rng.uniform(-4, 4, 50), rng.uniform(-1e-4, 1e-4, 50),
+                                  [0.0, -0.0, 1e-300, 9.99e-5, 1e-4, np.pi]]),
+         "all small": rng.uniform(-1e-4, 1e-4, 100),
+         "zeros": np.zeros(7),
+         "huge": np.array([1.0, 2.0**201, -3e300, 0.0]),
+         "ordinary": rng.uniform(-10, 10, 100)}[kind]
+    expected = _sinc(x)
+    out, tmp = np.empty_like(x), np.empty((2, x.size))
+    sinc_into(x, out, tmp)
+    assert out.tobytes() == expected.tobytes()
+    inplace = x.copy()
+    sinc_into(inplace, inplace, tmp)  # out may be x
+    assert inplace.tobytes() == expected.tobytes()
