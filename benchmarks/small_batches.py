@@ -15,13 +15,21 @@ which the loop was faster than the block code. Nothing here asserts anything.
 
 from __future__ import annotations
 
+import os
 import statistics
 import sys
+import time
 import timeit
 import warnings
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
 import numpy as np
+
+# run.py re-executes the process without OpenBLAS overrides (as for the main
+# benchmark) and names the processor.
+import run as bench  # noqa: E402
 
 import rot3d
 from rot3d import _blocks
@@ -88,8 +96,11 @@ def main() -> None:
     lines = [
         "# Small batches: the loop over single rotations against the block code",
         "",
-        f"Command: python benchmarks/small_batches.py; {sys.platform}, numpy "
-        f"{np.__version__}. Medians of {ROUNDS} paired rounds, microseconds. "
+        f"Measured {time.strftime('%Y-%m-%dT%H:%M:%S')} on {bench._cpu_name()} "
+        f"({os.cpu_count()} cores), numpy {np.__version__}; load average before "
+        "{:.2f}, {:.2f}, {:.2f}. Command: python benchmarks/small_batches.py. ".format(
+            *os.getloadavg())
+        + f"Medians of {ROUNDS} paired rounds, microseconds. "
         "'block N': the block code; 'public N': the public function (the loop up to "
         "rows, else the block code); rows: the setting in rot3d.",
         "",

@@ -15,13 +15,21 @@ slowdown). Nothing here asserts anything.
 
 from __future__ import annotations
 
-import platform
+import os
 import statistics
+import sys
+import time
 import timeit
 import warnings
 from pathlib import Path
 
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
 import numpy as np
+
+# run.py re-executes the process without OpenBLAS overrides (as for the main
+# benchmark) and names the processor.
+import run as bench  # noqa: E402
 
 import rot3d
 
@@ -73,8 +81,11 @@ def main() -> None:
     lines = [
         "# Identity rows in a batch",
         "",
-        f"Command: python benchmarks/special_rows.py; {platform.machine()}, "
-        f"numpy {np.__version__}. N = 10^4; 'with identities': every fifth row the "
+        f"Measured {time.strftime('%Y-%m-%dT%H:%M:%S')} on {bench._cpu_name()} "
+        f"({os.cpu_count()} cores), numpy {np.__version__}; load average before "
+        "{:.2f}, {:.2f}, {:.2f}. Command: python benchmarks/special_rows.py. ".format(
+            *os.getloadavg())
+        + "N = 10^4; 'with identities': every fifth row the "
         f"identity. Medians of {ROUNDS} paired rounds.",
         "",
         "| operation | random | with identities | ratio |",

@@ -210,13 +210,14 @@ def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
     loop that warned is run again on the whole input, which warns once for all rows.
     """
     largest = [rows * prod(core) for core in cores]
+    one, rank = len(cores) == 1, len(cores[0])
 
     def decorate(func: _F) -> _F:
         @functools.wraps(func)
         def wrapper(*args: Any, **kwargs: Any) -> Any:
-            if len(args) < len(cores) or (type(args[0]) is np.ndarray
-                                          and args[0].size > largest[0]):
-                return func(*args, **kwargs)  # the common case first: a large batch
+            if len(args) < len(cores) or (type(args[0]) is np.ndarray and (
+                    args[0].size > largest[0] or (one and args[0].ndim <= rank))):
+                return func(*args, **kwargs)  # the common cases first: large, or single
             arrays, rest = args[: len(cores)], args[len(cores) :]
             depth = 0
             shapes = []  # batch shapes of the arrays
