@@ -29,7 +29,7 @@ from rot3d._checks import (
     reject_array_subclass,
     safe_norm,
 )
-from rot3d.quaternion import quaternion_canonical, quaternion_to_matrix
+from rot3d.quaternion import quaternion_canonical, quaternion_to_matrix, single_to_matrix
 
 __all__ = [
     "random_unit_vectors",
@@ -104,6 +104,10 @@ def _canonical_sign(q: np.ndarray) -> np.ndarray:
     return quaternion_canonical(q)
 
 
+#: Up to this many quaternions are drawn one by one (cheaper than the block code:
+#: measured 2 draws in 8 us against 28 us).
+_LOOP_ROWS = 4
+
 _HALF_PI = 0.5 * np.pi
 _QUARTER_PI = 0.25 * np.pi
 
@@ -148,8 +152,11 @@ def _hopf_quaternions(size: tuple[int, ...], rng: np.random.Generator) -> np.nda
     ``w >= 0`` directly. Sines and cosines come from the tangent of the half angle,
     because NumPy's ``tan`` is vectorised and its ``sin`` and ``cos`` are not; three
     uniform draws also cost less than four Gaussian ones."""
-    if prod(size) == 1:  # one quaternion: the same operations on Python floats
+    n = prod(size)
+    if n == 1:  # one quaternion: the same operations on Python floats
         return _hopf_quaternion(rng).reshape(size + (4,))
+    if 1 < n <= _LOOP_ROWS:  # a few: the same, row by row (the draws in the same order)
+        return np.array([_hopf_quaternion(rng) for _ in range(n)]).reshape(size + (4,))
     # Three draws per row, so that the first k quaternions of a batch do not depend on
     # its size (as for NumPy's own samplers).
     q = map_rows(_hopf_block, [rng.random((prod(size), 3))], [(3,)], (4,))
@@ -209,7 +216,18 @@ def random_rotation_matrices(size: Any = None, rng: Any = None) -> np.ndarray:
     -------
     numpy.ndarray, shape size + (3, 3)
     """
-    return quaternion_to_matrix(_hopf_quaternions(as_size(size), as_generator(rng)))
+    shape, gen = as_size(size), as_generator(rng)
+    n = prod(shape)
+    if 1 <= n <= _LOOP_ROWS:  # one by one, the matrices of single quaternions
+        return np.array([_single_matrix(_hopf_quaternion(gen)) for _ in range(n)]
+                        ).reshape(shape + (3, 3))
+    return quaternion_to_matrix(_hopf_quaternions(shape, gen))
+
+
+def _single_matrix(q: np.ndarray) -> np.ndarray:
+    """The matrix of one unit quaternion (the bits of a row of a batch)."""
+    R = single_to_matrix(q)
+    return quaternion_to_matrix(q) if R is None else R
 
 
 def random_rotations_nd(n: int, size: Any = None, rng: Any = None) -> np.ndarray:

@@ -444,3 +444,16 @@ def test_exports():
         "random_small_quaternions",
     ):
         assert getattr(rot3d, name) is getattr(rot3d.random, name)
+
+
+@pytest.mark.parametrize("size", [2, 3, 4, 5, (2, 2), (1, 3)])
+def test_a_few_random_rotations_are_the_first_rows_of_a_batch(size):
+    # up to four are drawn one by one: the same draws, in the same order, and the bits
+    many_q = rot3d.random_quaternions(40, rng=11)
+    many_R = rot3d.random_rotation_matrices(40, rng=11)
+    q = rot3d.random_quaternions(size, rng=11)
+    R = rot3d.random_rotation_matrices(size, rng=11)
+    k = int(np.prod(size))
+    assert q.shape == np.shape(np.empty(size)) + (4,) and R.shape == q.shape[:-1] + (3, 3)
+    assert q.reshape(-1, 4).tobytes() == many_q[:k].tobytes()
+    assert R.reshape(-1, 3, 3).tobytes() == many_R[:k].tobytes()
