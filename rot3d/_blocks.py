@@ -209,7 +209,8 @@ def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
     input, so that the error is the batch's own. ``warns``: the function may warn; a
     loop that warned is run again on the whole input, which warns once for all rows.
     """
-    largest = [rows * prod(core) for core in cores]
+    sizes = [prod(core) for core in cores]
+    largest = [rows * size for size in sizes]
     one, rank = len(cores) == 1, len(cores[0])
 
     def decorate(func: _F) -> _F:
@@ -220,8 +221,9 @@ def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
                 return func(*args, **kwargs)  # the common cases first: large, or single
             arrays, rest = args[: len(cores)], args[len(cores) :]
             depth = 0
+            every_one = True  # every array unbatched or a batch of one
             shapes = []  # batch shapes of the arrays
-            for a, core, most in zip(arrays, cores, largest, strict=True):
+            for a, core, size, most in zip(arrays, cores, sizes, largest, strict=True):
                 if type(a) is not np.ndarray:
                     if core == () and (type(a) is float or type(a) is int):
                         continue
@@ -230,14 +232,21 @@ def small_batches(*cores: tuple[int, ...], rows: int = 1, warns: bool = False
                 if (a.size > most or a.dtype != np.float64 or extra < 0
                         or a.shape[extra:] != core):
                     return func(*args, **kwargs)  # the first test: large batches
-                depth = max(depth, extra)
+                if extra > depth:
+                    depth = extra
+                if a.size != size:
+                    every_one = False
                 shapes.append(a.shape[:extra])
             if not depth:
                 return func(*args, **kwargs)
-            if all(prod(shape) == 1 for shape in shapes):  # a batch of one
-                rows_of_one = [a.reshape(core) if type(a) is np.ndarray else a
-                               for a, core in zip(arrays, cores, strict=True)]
-                return _with_batch(func(*rows_of_one, *rest, **kwargs), (1,) * depth)
+            if every_one:  # a batch of one
+                batch = (1,) * depth
+                result = func(*[a.reshape(core) if type(a) is np.ndarray else a
+                                for a, core in zip(arrays, cores, strict=True)],
+                              *rest, **kwargs)
+                if type(result) is np.ndarray:
+                    return result.reshape(batch + result.shape)
+                return _with_batch(result, batch)
             # The loop only for arrays of one batch shape: a broadcast argument may
             # select other code (one rotation of many points is one BLAS product).
             batch = shapes[0]
