@@ -95,33 +95,28 @@ def as_angles(angle: Any, name: str = "angle") -> np.ndarray:
     return as_float_array(angle, name)
 
 
-def safe_norm(v: np.ndarray, axis: int = -1) -> np.ndarray:
-    """Euclidean norm along ``axis`` that neither underflows nor overflows.
+def safe_norm(v: np.ndarray) -> np.ndarray:
+    """Euclidean norm of ``(..., n)`` vectors along the last axis that neither
+    underflows nor overflows.
 
     Squares of components below about 1e-154 underflow to 0 in float64, so a naive
     ``sqrt(sum(v**2))`` calls a tiny but non-zero vector zero. The slow rescaled path
-    runs only for the elements that need it.
+    runs only for the rows that need it (zero vectors are common, and the whole array
+    would cost several passes), with the same operations on each row.
     """
-    last = axis in (-1, v.ndim - 1)
-    sq = squared_norm(v) if last else np.sum(v * v, axis=axis)
+    sq = squared_norm(v)
     norm = np.sqrt(sq)
     bad = (sq < _SAFE_SQUARED_MIN) | (sq > _SAFE_SQUARED_MAX)
-    if last and norm.ndim and bad.any():
-        # only those rows (zero vectors are common, and the whole array would cost
-        # several passes): the same operations on each row
-        rows = v[bad]
+    if bad.any():
+        rows = v[bad]  # (k, n), also for one vector (a 0-d mask)
         scale = np.max(np.abs(rows), axis=-1)
         with np.errstate(invalid="ignore", divide="ignore"):
             scaled = rows / np.where(scale > 0, scale, 1.0)[:, None]
         with np.errstate(over="ignore"):  # a norm above the largest float is inf
-            norm[bad] = scale * np.sqrt(np.sum(scaled * scaled, axis=-1))
-    elif np.any(bad):
-        scale = np.max(np.abs(v), axis=axis)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            scaled = v / np.expand_dims(np.where(scale > 0, scale, 1.0), axis)
-        with np.errstate(over="ignore"):  # a norm above the largest float is inf
-            rescaled = scale * np.sqrt(np.sum(scaled * scaled, axis=axis))
-        norm = np.where(bad, rescaled, norm)
+            rescaled = scale * np.sqrt(np.sum(scaled * scaled, axis=-1))
+        if norm.ndim == 0:
+            return rescaled[0]
+        norm[bad] = rescaled
     return norm
 
 

@@ -167,3 +167,19 @@ def single_floats_finite(x: Any, n: int) -> list[float] | None:
     """``single_floats(x, n)`` when all are finite, else None."""
     v = _checks.single_floats(x, n)
     return v if v is not None and _checks.all_finite(v) else None
+
+
+def single_rotation_vector(v: Any) -> tuple[float, float, float, float] | None:
+    """``x, y, z`` and ``|v|^2`` of one rotation vector as Python floats when it is the
+    zero vector (``|v|^2 == 0``) or its squared norm lies in ``[_SAFE_MIN, _SAFE_MAX]``
+    (the rows the kernels compute); else None (extreme or non-finite: the array path)."""
+    vec = _checks.single_floats(v, 3)
+    if vec is None:
+        return None
+    x, y, z = vec
+    sq = x * x + y * y + z * z
+    if x == 0.0 and y == 0.0 and z == 0.0:
+        return x, y, z, 0.0
+    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # also False for NaN
+        return None
+    return x, y, z, sq

@@ -570,15 +570,12 @@ def _single_matrix_to_rotvec(R: Any, atol: Any, validate: bool) -> np.ndarray | 
 
 
 def single_rotvec_to_matrix(v: Any) -> np.ndarray | None:
-    vec = _checks.single_floats(v, 3)
-    if vec is None:
+    single = _kernels.single_rotation_vector(v)
+    if single is None:
         return None
-    x, y, z = vec
-    sq = x * x + y * y + z * z
-    if x == 0.0 and y == 0.0 and z == 0.0:
+    x, y, z, sq = single
+    if sq == 0.0:
         return np.eye(3)  # the kernel's row for a zero vector
-    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # extreme or non-finite: the array path
-        return None
     # the kernel's operations in its order (rotvec_coefficients, then the products and
     # sums of rotvec_to_matrix_kernel), so that one vector gets the bits of a batch row
     theta = math.sqrt(sq)

@@ -1410,15 +1410,12 @@ def rotvec_to_quaternion_kernel(whole: np.ndarray) -> Callable[..., None]:
 
 def single_rotvec_to_quaternion(v: Any) -> np.ndarray | None:
     """:func:`rotvec_to_quaternion_kernel` for one vector, on Python floats."""
-    vec = _checks.single_floats(v, 3)
-    if vec is None:
+    single = _kernels.single_rotation_vector(v)
+    if single is None:
         return None
-    x, y, z = vec
-    sq = x * x + y * y + z * z
-    if sq == 0.0 and x == 0.0 and y == 0.0 and z == 0.0:
+    x, y, z, sq = single
+    if sq == 0.0:
         return np.array([1.0, 0.0, 0.0, 0.0])  # the kernel's row for a zero vector
-    if not _SAFE_MIN <= sq <= _SAFE_MAX:  # extreme or non-finite: the array path
-        return None
     half = 0.5 * math.sqrt(sq)
     s = 0.5 * _single_sinc(half)
     return np.array(_single_canonical(float(np.cos(half)), s * x, s * y, s * z))

@@ -41,12 +41,6 @@ from rot3d.random import random_quaternions
 __all__ = ["Quaternion"]
 
 
-def _is_scalar(value: Any) -> bool:
-    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
-        value, bool
-    )
-
-
 class Quaternion:
     """Quaternions ``w + x i + y j + z k`` (a single one or a batch), immutable.
 
