@@ -269,7 +269,9 @@ def _elementary_quaternion_entries(axis: str, c: Any, s: Any) -> list[Any]:
 
 
 # The Hamilton product p q as, for each component of the result, the signed products
-# p[i] q[j] summed in this order.
+# p[i] q[j] summed in this order: a sparse statement of quaternion_multiply's formula,
+# which skips the structural zeros of the elementary quaternions (the traced program
+# makes one Euler rotation 44 -> 14 us; the complex-arithmetic product cannot skip them).
 _HAMILTON = (
     ((1, 0, 0), (-1, 1, 1), (-1, 2, 2), (-1, 3, 3)),
     ((1, 0, 1), (1, 1, 0), (1, 2, 3), (-1, 3, 2)),
